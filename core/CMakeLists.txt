@@ -18,11 +18,14 @@ install(TARGETS throwkit_core EXPORT throwkitTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/throwkit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
+# The pick-and-throw sequence (OMPL + the FCL checker of plugins/feasibility_fcl): own static library.
+add_subdirectory(sequence)
+
 # The command-line program.
 file(GLOB THROWKIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(throwkit ${THROWKIT_CLI_SOURCES})
 target_compile_options(throwkit PRIVATE ${THROWKIT_WARNINGS})
-target_link_libraries(throwkit PRIVATE throwkit_core CLI11::CLI11 Threads::Threads)
+target_link_libraries(throwkit PRIVATE throwkit_core throwkit_sequence CLI11::CLI11 Threads::Threads)
 target_include_directories(throwkit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_target_properties(throwkit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 install(TARGETS throwkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

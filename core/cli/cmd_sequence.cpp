@@ -1,0 +1,70 @@
+// `throwkit sequence`: pick-and-throw with the pneumatic tool (throwkit/sequence.hpp). Exit 0 with
+// a feasible sequence, 2 infeasible (the reason names the pose), 1 malformed input.
+#include <cstdio>
+#include <fstream>
+
+#include "command.hpp"
+#include "throwkit/config.hpp"
+#include "throwkit/sequence.hpp"
+#include "throwkit/setup.hpp"
+
+namespace throwkit::cli {
+namespace {
+
+struct SequenceArgs {
+  std::string config = "configs/panda_pneumatic_pollen.yaml", poses = "configs/pneumatic_sequence_poses.yaml", out;
+  bool json = false;
+  double dt = 0;
+};
+
+CommandRegistration reg_sequence(45, [](CLI::App& app) {
+  auto a = std::make_shared<SequenceArgs>();
+  auto* cmd = app.add_subcommand("sequence", "Plan a timed pick-and-throw sequence with the pneumatic tool");
+  cmd->add_option("--config", a->config, "Config YAML with effector/pneumatic")->capture_default_str();
+  cmd->add_option("--poses", a->poses, "Poses YAML (tool, object, throw target)")->capture_default_str();
+  cmd->add_flag("--json", a->json, "Print the sequence as JSON");
+  cmd->add_option("--out", a->out, "Write the sequence JSON to this file");
+  cmd->add_option("--dt", a->dt, "Also sample every step's trajectory every dt seconds in the JSON (0: waypoints only)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->callback([a] {
+    Config cfg = load_config(a->config);
+    auto setup = make_setup(cfg, SetupOptions{.progress = !a->json});
+    const SequencePoses poses = load_sequence_poses(a->poses, setup->robot.dof());
+    const SequenceResult r = plan_sequence(*setup, poses);
+    const nlohmann::json j = sequence_json(r, setup->robot, a->dt);
+    if (!a->out.empty()) {
+      std::ofstream o(a->out + ".tmp");
+      o << j.dump(1) << "\n";
+      o.close();
+      if (!o || std::rename((a->out + ".tmp").c_str(), a->out.c_str()) != 0) throw Error("cannot write " + a->out);
+    }
+    if (a->json) {
+      print_json(j);
+    } else if (r.feasible) {
+      std::printf("pick-and-throw sequence: %.3f s, %zu steps\n", r.total_time, r.steps.size());
+      for (const auto& s : r.steps) {
+        std::printf("  %-16s %7.3f -> %7.3f s  (%6.3f s)  %zu waypoints", s.name.c_str(), s.t_start, s.t_end,
+                    s.t_end - s.t_start, s.waypoints.size());
+        if (s.plan_seconds > 0) std::printf(", OMPL %.1f ms (%d -> %zu states)", 1e3 * s.plan_seconds, s.raw_states, s.waypoints.size());
+        if (s.limit_scale < 1) std::printf(", limits x%.2f", s.limit_scale);
+        std::printf("%s%s\n", s.tool_attached ? ", tool" : "", s.object_attached ? " + object" : "");
+      }
+      for (const auto& c : r.commands) {
+        std::printf("  command %-13s at %7.3f s", c.kind.c_str(), c.time);
+        if (c.kind == "push") std::printf("  pressure %.3f bar (%.3f V), valve %.1f ms", c.pressure_bar, c.voltage, c.valve_ms);
+        std::printf("\n");
+      }
+      const auto& P = r.throw_plan;
+      std::printf("  throw to (%.3f, %.3f, %.3f), predicted landing (%.3f, %.3f, %.3f)\n", P.box.center.x(),
+                  P.box.center.y(), P.box.center.z(), P.predicted_landing.x(), P.predicted_landing.y(),
+                  P.predicted_landing.z());
+    }
+    if (!r.feasible) {
+      std::cerr << "throwkit: infeasible: " << r.reason << "\n";
+      throw Exit{kExitInfeasible};
+    }
+  });
+});
+
+}  // namespace
+}  // namespace throwkit::cli

@@ -1,0 +1,754 @@
+// Pick-and-throw sequence with the pneumatic hand-tool (see throwkit/sequence.hpp): poses file,
+// 6-D IK, OMPL RRTConnect + simplification against the feasibility/fcl scene, rest-to-rest
+// jerk-limited timing through the waypoints, verifier and FCL along the timed trajectory.
+#include "throwkit/sequence.hpp"
+
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <Eigen/Dense>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <random>
+#include <sstream>
+
+#include "throwkit/error.hpp"
+#include "throwkit/planner.hpp"
+#include "throwkit/pneumatic.hpp"
+#include "throwkit/robot_model.hpp"
+#include "throwkit/setup.hpp"
+#include "throwkit/verifier.hpp"
+#include "throwkit/yaml_reader.hpp"
+#include "throwkit_fcl/collision_checker.hpp"
+
+namespace throwkit {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+std::string num(double v, int prec = 3) {
+  std::ostringstream os;
+  os.precision(prec);
+  os << std::fixed << v;
+  return os.str();
+}
+std::string vec(const Eigen::VectorXd& v, int prec = 3) {
+  std::string s = "[";
+  for (int i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i], prec);
+  return s + "]";
+}
+constexpr double kDeg = M_PI / 180.0;
+
+SequencePose read_pose(const YamlReader& parent, const std::string& key, int dof) {
+  if (!parent.has(key)) parent.fail(key, "missing: give {q: [..]} or {xyz: [x, y, z], rpy_deg: [r, p, y]}");
+  const YamlReader r = parent.child(key);
+  SequencePose p;
+  p.key = key;
+  const bool has_q = r.has("q"), has_xyz = r.has("xyz") || r.has("rpy_deg") || r.has("rpy");
+  if (has_q == has_xyz)
+    parent.fail(key, "give exactly one of q: [" + std::to_string(dof) + " joint angles, rad] or xyz + rpy_deg");
+  if (has_q) {
+    auto q = r.get_doubles("q", static_cast<size_t>(dof));
+    p.q = Eigen::Map<Eigen::VectorXd>(q.data(), dof);
+  } else {
+    auto xyz = r.get_doubles("xyz", 3);
+    if (r.has("rpy") && r.has("rpy_deg")) r.fail("rpy", "give rpy (rad) or rpy_deg, not both");
+    if (!r.has("rpy") && !r.has("rpy_deg")) r.fail("rpy_deg", "missing: orientation [roll, pitch, yaw] in degrees");
+    const bool deg = r.has("rpy_deg");
+    std::vector<double> rpy = deg ? r.get_doubles("rpy_deg", 3) : r.get_doubles("rpy", 3);
+    if (deg) for (double& a : rpy) a *= kDeg;
+    p.pose = Eigen::Translation3d(xyz[0], xyz[1], xyz[2]) *
+             Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
+             Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+             Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX());
+  }
+  r.finish();
+  return p;
+}
+
+// Damped least-squares 6-D IK of the tool frame from one seed.
+struct Ik6 {
+  bool ok = false;
+  Eigen::VectorXd q;
+  double pos_err = 0, ang_err = 0;
+};
+Ik6 solve_ik6(const RobotModel& m, RobotWorkspace& ws, const Eigen::Isometry3d& target,
+              const Eigen::VectorXd& seed, int iters = 300) {
+  const int n = m.dof();
+  const Eigen::VectorXd lo = m.limits.q_min.array() + 1e-4, hi = m.limits.q_max.array() - 1e-4;
+  Ik6 r;
+  r.q = seed.head(n).cwiseMax(lo).cwiseMin(hi);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, n);
+  for (int it = 0; it <= iters; ++it) {
+    jacobian(m, ws, r.q, J);
+    Eigen::Matrix<double, 6, 1> e;
+    e.head<3>() = target.translation() - ws.tool.translation();
+    const Eigen::AngleAxisd aa(target.linear() * ws.tool.linear().transpose());
+    e.tail<3>() = aa.angle() * aa.axis();
+    r.pos_err = e.head<3>().norm();
+    r.ang_err = std::abs(aa.angle());
+    if (r.pos_err < 1e-7 && r.ang_err < 1e-7) break;
+    if (it == iters) break;
+    const double lambda = 0.02;
+    const Eigen::Matrix<double, 6, 6> H = J * J.transpose() + lambda * lambda * Eigen::Matrix<double, 6, 6>::Identity();
+    Eigen::VectorXd dq = J.transpose() * H.ldlt().solve(e);
+    const double big = dq.cwiseAbs().maxCoeff();
+    if (big > 0.2) dq *= 0.2 / big;
+    r.q = (r.q + dq).cwiseMax(lo).cwiseMin(hi);
+  }
+  r.ok = r.pos_err < 1e-5 && r.ang_err < 1e-4;
+  return r;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------- poses file
+SequencePoses load_sequence_poses(const std::string& file, int dof) {
+  SequencePoses p;
+  p.file = file;
+  const YamlReader r = YamlReader::load_file(file);
+  if (r.has("start")) {
+    const YamlReader s = r.child("start");
+    auto q = s.get_doubles("q", static_cast<size_t>(dof));
+    p.start = Eigen::Map<Eigen::VectorXd>(q.data(), dof);
+    s.finish();
+  }
+  {
+    const YamlReader t = r.child("tool");
+    p.tool = read_pose(t, "pose", dof);
+    p.tool.key = "tool.pose";
+    p.tool_approach = t.get_double_in("approach", p.tool_approach, 0.0, 0.5);
+    if (t.has("size")) {
+      auto s = t.get_doubles("size", 2);
+      if (!(s[0] > 0 && s[1] > 0 && s[0] < 0.5 && s[1] < 0.5)) t.fail("size", "must be [x, y] in (0, 0.5) m");
+      p.tool_size = {s[0], s[1]};
+    }
+    p.tool_mass = t.get_double_in("mass", p.tool_mass, 0.0, 5.0);
+    t.finish();
+  }
+  {
+    const YamlReader o = r.child("object");
+    p.object = read_pose(o, "pose", dof);
+    p.object.key = "object.pose";
+    p.object_approach = o.get_double_in("approach", p.object_approach, 0.0, 0.5);
+    o.finish();
+  }
+  if (r.has("throw")) {
+    const YamlReader t = r.child("throw");
+    if (t.has("target")) {
+      auto v = t.get_doubles("target", 3);
+      p.target = Eigen::Vector3d(v[0], v[1], v[2]);
+    }
+    t.finish();
+  }
+  if (r.has("obstacles")) {
+    for (const YamlReader& o : r.children_seq("obstacles")) {
+      SequenceObstacle ob;
+      ob.name = o.get_string("name", "obstacle " + std::to_string(p.obstacles.size()));
+      auto c = o.get_doubles("center", 3), s = o.get_doubles("size", 3);
+      if (!(s[0] > 0 && s[1] > 0 && s[2] > 0)) o.fail("size", "extents must be > 0 (m)");
+      ob.center = {c[0], c[1], c[2]};
+      ob.size = {s[0], s[1], s[2]};
+      o.finish();
+      p.obstacles.push_back(ob);
+    }
+  }
+  if (r.has("planning")) {
+    const YamlReader s = r.child("planning");
+    p.seed = static_cast<unsigned>(s.get_int("seed", static_cast<int>(p.seed), 1, 1 << 30));
+    p.time_budget = s.get_double_in("time_budget", p.time_budget, 0.01, 600.0);
+    p.simplify = s.get_bool("simplify", p.simplify);
+    p.resolution = s.get_double_in("resolution", p.resolution, 1e-4, 0.1);
+    p.grasp_time = s.get_double_in("grasp_time", p.grasp_time, 0.0, 60.0);
+    p.vacuum_time = s.get_double_in("vacuum_time", p.vacuum_time, 0.0, 60.0);
+    p.max_retime = s.get_int("max_retime", p.max_retime, 0, 50);
+    s.finish();
+  }
+  r.finish();
+  return p;
+}
+
+// ------------------------------------------------------------------------------------ scene
+struct SequenceScene::Impl {
+  const RobotModel& robot;
+  ObjectModel tool_body, object_on_cup;
+  struct Box {
+    std::string name;
+    std::unique_ptr<fcl_check::CollisionChecker> bare, tool, object;
+  };
+  std::vector<Box> boxes;
+
+  Impl(const Setup& setup, const SequencePoses& poses, const PneumaticTool& tool) : robot(setup.robot) {
+    tool_body.name = "pneumatic tool";
+    tool_body.shape = ObjectModel::Shape::Box;
+    tool_body.size = Eigen::Vector3d(poses.tool_size.x(), poses.tool_size.y(), std::max(tool.length, 1e-3));
+    tool_body.mass = poses.tool_mass;
+    tool_body.grasp = Eigen::Translation3d(0, 0, 0.5 * tool_body.size.z()) * Eigen::Isometry3d::Identity();
+    object_on_cup = pneumatic_object(setup.object, tool);
+    fcl_check::Params prm;
+    prm.check_flight = false;
+    auto add = [&](const std::string& name, const Environment& env, bool self) {
+      fcl_check::Params q = prm;
+      q.check_self = self;
+      Box b;
+      b.name = name;
+      b.bare = std::make_unique<fcl_check::CollisionChecker>(robot, nullptr, env, q);
+      b.tool = std::make_unique<fcl_check::CollisionChecker>(robot, &tool_body, env, q);
+      b.object = std::make_unique<fcl_check::CollisionChecker>(robot, &object_on_cup, env, q);
+      boxes.push_back(std::move(b));
+    };
+    add("mounting surface", setup.config.env, true);
+    for (const auto& o : poses.obstacles) {
+      Environment e = setup.config.env;
+      e.mounting.type = MountingSurface::Type::Box;
+      e.mounting.box_center = o.center;
+      e.mounting.box_size = o.size;
+      add("obstacle '" + o.name + "'", e, false);
+    }
+  }
+
+  static std::string why(const fcl_check::Result& r, const std::string& box) {
+    std::string s = r.reason;
+    if (box != "mounting surface") {
+      const auto k = s.find("the mounting surface");
+      if (k != std::string::npos) s.replace(k, std::string("the mounting surface").size(), box);
+    }
+    return s;
+  }
+
+  std::string check(const Eigen::VectorXd& q, bool tool, bool object, bool tc, bool oc) const {
+    for (const auto& b : boxes) {
+      auto r = b.bare->check_configuration(q, false);
+      if (!r.ok) return why(r, b.name);
+      if (tool && !tc) {
+        r = b.tool->check_configuration(q, true);
+        if (!r.ok) return why(r, b.name);
+      }
+      if (object && !oc) {
+        r = b.object->check_configuration(q, true);
+        if (!r.ok) return why(r, b.name);
+      }
+    }
+    return "";
+  }
+
+  std::string check_traj(const Trajectory& traj, bool tool, bool object, bool tc, bool oc, int* samples) const {
+    Trajectory t = traj;
+    t.set_times(t.duration(), t.duration());  // held for the whole step
+    int count = 0;
+    auto run = [&](const fcl_check::CollisionChecker& c, const std::string& name) -> std::string {
+      const auto r = c.check_trajectory(t);
+      count += r.samples;
+      return r.ok ? std::string() : why(r, name);
+    };
+    std::string s;
+    for (const auto& b : boxes) {
+      if (!(s = run(*b.bare, b.name)).empty()) break;
+      if (tool && !tc && !(s = run(*b.tool, b.name)).empty()) break;
+      if (object && !oc && !(s = run(*b.object, b.name)).empty()) break;
+    }
+    if (samples) *samples = count;
+    return s;
+  }
+};
+
+namespace {
+const PneumaticEffector& pneumatic_of(const Setup& setup) {
+  const auto* pe = dynamic_cast<const PneumaticEffector*>(setup.effector.get());
+  if (!pe)
+    throw Error(setup.config.file + ": plugins.effector '" + (setup.effector ? setup.effector->alias() : std::string()) +
+                "' is not the pneumatic tool (effector/pneumatic); `throwkit sequence` needs it");
+  return *pe;
+}
+}  // namespace
+
+SequenceScene::SequenceScene(const Setup& setup, const SequencePoses& poses)
+    : impl_(new Impl(setup, poses, pneumatic_of(setup).tool())) {}
+SequenceScene::~SequenceScene() { delete impl_; }
+std::string SequenceScene::check(const Eigen::VectorXd& q, bool tool, bool object, bool tc, bool oc) const {
+  return impl_->check(q, tool, object, tc, oc);
+}
+std::string SequenceScene::check_trajectory(const Trajectory& traj, bool tool, bool object, bool tc, bool oc,
+                                            int* samples) const {
+  return impl_->check_traj(traj, tool, object, tc, oc, samples);
+}
+const ObjectModel& SequenceScene::tool_body() const { return impl_->tool_body; }
+const ObjectModel& SequenceScene::object_on_cup() const { return impl_->object_on_cup; }
+
+// ---------------------------------------------------------------------------------- planning
+namespace {
+
+struct Attach {
+  bool tool = false, object = false, tool_contact = false, object_contact = false;
+};
+
+struct Infeasible {
+  std::string reason;
+};
+
+class SequencePlanner {
+ public:
+  SequencePlanner(const Setup& setup, const SequencePoses& poses)
+      : setup_(setup), m_(setup.robot), poses_(poses), pe_(pneumatic_of(setup)), scene_(setup, poses), ws_(m_) {
+    limits_ = kinematic_limits(m_);
+    popt_ = load_planner_options(setup.config);
+    if (m_.base.present)
+      throw Error(setup.config.file + ": robot '" + m_.name + "' has a mobile base; `throwkit sequence` plans for a fixed arm");
+  }
+
+  SequenceResult run() {
+    SequenceResult res;
+    const auto t_all = Clock::now();
+    try {
+      plan(res);
+      res.feasible = true;
+    } catch (const Infeasible& e) {
+      res.feasible = false;
+      res.reason = e.reason;
+    }
+    res.timing_ms = timing_;
+    res.timing_ms["total"] = ms_since(t_all);
+    return res;
+  }
+
+ private:
+  std::string where(const std::string& key) const { return poses_.file + ": " + key; }
+
+  // IK for a tool-frame pose: every seed, the collision-free solution nearest to `near`.
+  Eigen::VectorXd ik(const Eigen::Isometry3d& target, const Eigen::VectorXd& near, const Attach& a,
+                     const std::string& key, const std::string& what) {
+    const auto t0 = Clock::now();
+    std::vector<Eigen::VectorXd> seeds = {near, 0.5 * (m_.limits.q_min + m_.limits.q_max)};
+    std::mt19937 rng(poses_.seed);
+    for (int k = 0; k < 12; ++k) {
+      Eigen::VectorXd s(m_.dof());
+      for (int i = 0; i < m_.dof(); ++i)
+        s[i] = m_.limits.q_min[i] + (m_.limits.q_max[i] - m_.limits.q_min[i]) *
+                                        std::uniform_real_distribution<double>(0.05, 0.95)(rng);
+      seeds.push_back(s);
+    }
+    double best = INFINITY, best_err = INFINITY;
+    Eigen::VectorXd q;
+    std::string collision;
+    int converged = 0;
+    for (const auto& s : seeds) {
+      const Ik6 r = solve_ik6(m_, ws_, target, s);
+      best_err = std::min(best_err, r.pos_err);
+      if (!r.ok) continue;
+      ++converged;
+      const std::string c = scene_.check(r.q, a.tool, a.object, a.tool_contact, a.object_contact);
+      if (!c.empty()) {
+        if (collision.empty()) collision = c;
+        continue;
+      }
+      const double d = (r.q - near).norm();
+      if (d < best) {
+        best = d;
+        q = r.q;
+      }
+    }
+    timing_["ik"] += ms_since(t0);
+    if (q.size() == 0) {
+      const Eigen::Vector3d p = target.translation();
+      if (converged == 0)
+        throw Infeasible{where(key) + ": " + what + " at (" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) +
+                         ") m is unreachable: IK did not converge from " + std::to_string(seeds.size()) +
+                         " seeds (least position residual " + num(best_err, 4) + " m; the arm reaches ~0.855 m)"};
+      throw Infeasible{where(key) + ": " + what + ": every IK solution (" + std::to_string(converged) +
+                       ") collides; first: " + collision};
+    }
+    return q;
+  }
+
+  // Joint configuration for a pose given as q (checked) or Cartesian (IK).
+  Eigen::VectorXd resolve(const SequencePose& p, const Eigen::Isometry3d& tcp, const Eigen::VectorXd& near,
+                          const Attach& a, const std::string& what) {
+    if (p.q) {
+      for (int i = 0; i < m_.dof(); ++i)
+        if ((*p.q)[i] < m_.limits.q_min[i] || (*p.q)[i] > m_.limits.q_max[i])
+          throw Error(where(p.key + ".q") + ": joint " + std::to_string(i + 1) + " = " + num((*p.q)[i], 4) +
+                      " rad is outside [" + num(m_.limits.q_min[i], 4) + ", " + num(m_.limits.q_max[i], 4) + "]");
+      const std::string c = scene_.check(*p.q, a.tool, a.object, a.tool_contact, a.object_contact);
+      if (!c.empty()) throw Infeasible{where(p.key + ".q") + ": " + what + " collides: " + c};
+      return *p.q;
+    }
+    return ik(tcp, near, a, p.key, what);
+  }
+
+  Eigen::Isometry3d fk(const Eigen::VectorXd& q) { return forward_kinematics(m_, ws_, q); }
+
+  // --- timing through waypoints: rest-to-rest per segment, checked; split or slow down on failure
+  bool time_path(std::vector<Eigen::VectorXd>& wp, const Attach& a, SequenceStep& st, std::string& why) {
+    KinematicLimits lim = limits_;
+    double scale = 1.0;
+    VerifyOptions vopt = popt_.verify;
+    vopt.check_cartesian = popt_.cartesian_limit && m_.cartesian.max_speed > 0;
+    vopt.payload_mass = (a.tool ? poses_.tool_mass : 0.0) + (a.object ? setup_.object.mass : 0.0);
+    for (int attempt = 0; attempt <= poses_.max_retime; ++attempt) {
+      const auto t0 = Clock::now();
+      Trajectory traj(m_.dof());
+      std::vector<double> times = {0.0};
+      std::vector<double> seg_end;
+      bool ok = true;
+      for (size_t k = 0; k + 1 < wp.size(); ++k) {
+        TrajectoryRequest rq;
+        rq.start = {wp[k], Eigen::VectorXd::Zero(m_.dof()), Eigen::VectorXd::Zero(m_.dof())};
+        rq.target = {wp[k + 1], Eigen::VectorXd::Zero(m_.dof()), Eigen::VectorXd::Zero(m_.dof())};
+        rq.braking = false;
+        TrajectoryResult tr = setup_.trajectory->generate(rq, lim);
+        if (!tr.ok) {
+          why = "trajectory generator: " + tr.reason;
+          ok = false;
+          break;
+        }
+        Trajectory seg = tr.trajectory;
+        seg.set_times(seg.duration(), seg.duration());
+        traj.append_trajectory(seg);
+        times.push_back(traj.duration());
+      }
+      timing_["timing"] += ms_since(t0);
+      if (!ok) return false;
+      traj.set_times(traj.duration(), traj.duration());
+      const auto t1 = Clock::now();
+      auto viol = verify(traj, m_, vopt);
+      timing_["verifier"] += ms_since(t1);
+      if (viol) {
+        why = "verifier: " + viol->message();
+        scale *= 0.7;
+        lim.qd_max = limits_.qd_max * scale;
+        lim.qdd_max = limits_.qdd_max * scale;
+        lim.qddd_max = limits_.qddd_max * scale;
+        ++st.retimes;
+        continue;
+      }
+      const auto t2 = Clock::now();
+      int samples = 0;
+      const std::string c = scene_.check_trajectory(traj, a.tool, a.object, a.tool_contact, a.object_contact, &samples);
+      timing_["fcl_timed"] += ms_since(t2);
+      if (!c.empty()) {
+        // Split the segment that collides: the straight joint-space midpoint was checked by OMPL.
+        why = "timed FCL check: " + c;
+        const double tf = traj.duration();
+        double t_hit = tf;
+        const auto p = c.find("at t = ");
+        if (p != std::string::npos) t_hit = std::atof(c.c_str() + p + 7);
+        size_t k = 0;
+        while (k + 2 < times.size() && times[k + 1] < t_hit) ++k;
+        wp.insert(wp.begin() + static_cast<long>(k) + 1, 0.5 * (wp[k] + wp[k + 1]));
+        ++st.retimes;
+        continue;
+      }
+      st.trajectory = traj;
+      st.waypoints = wp;
+      st.waypoint_times = times;
+      st.limit_scale = scale;
+      st.fcl_samples = samples;
+      return true;
+    }
+    return false;
+  }
+
+  // --- OMPL transfer
+  std::vector<Eigen::VectorXd> rrt(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, const Attach& a,
+                                   SequenceStep& st, const std::string& what) {
+    namespace ob = ompl::base;
+    namespace og = ompl::geometric;
+    const int n = m_.dof();
+    auto space = std::make_shared<ob::RealVectorStateSpace>(n);
+    ob::RealVectorBounds b(n);
+    for (int i = 0; i < n; ++i) {
+      b.setLow(i, m_.limits.q_min[i]);
+      b.setHigh(i, m_.limits.q_max[i]);
+    }
+    space->setBounds(b);
+    og::SimpleSetup ss(space);
+    ss.setStateValidityChecker([&, n](const ob::State* s) {
+      const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+      Eigen::VectorXd qq(n);
+      for (int i = 0; i < n; ++i) qq[i] = v->values[i];
+      return scene_.check(qq, a.tool, a.object, a.tool_contact, a.object_contact).empty();
+    });
+    ss.getSpaceInformation()->setStateValidityCheckingResolution(poses_.resolution);
+    ob::ScopedState<> s0(space), s1(space);
+    for (int i = 0; i < n; ++i) {
+      s0[i] = qa[i];
+      s1[i] = qb[i];
+    }
+    ss.setStartAndGoalStates(s0, s1);
+    ss.setPlanner(std::make_shared<og::RRTConnect>(ss.getSpaceInformation()));
+    const auto t0 = Clock::now();
+    const ob::PlannerStatus status = ss.solve(poses_.time_budget);
+    if (status != ob::PlannerStatus::EXACT_SOLUTION)
+      throw Infeasible{what + ": RRTConnect found no collision-free path within the time budget of " +
+                       num(poses_.time_budget, 2) + " s (" + where("planning.time_budget") + "); status: " +
+                       status.asString()};
+    og::PathGeometric path = ss.getSolutionPath();
+    st.raw_states = static_cast<int>(path.getStateCount());
+    if (poses_.simplify) {
+      og::PathSimplifier simp(ss.getSpaceInformation());
+      simp.simplifyMax(path);
+    }
+    st.plan_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    timing_["ompl"] += 1e3 * st.plan_seconds;
+    std::vector<Eigen::VectorXd> wp;
+    for (size_t k = 0; k < path.getStateCount(); ++k) {
+      const auto* v = path.getState(static_cast<unsigned>(k))->as<ob::RealVectorStateSpace::StateType>();
+      Eigen::VectorXd x(n);
+      for (int i = 0; i < n; ++i) x[i] = v->values[i];
+      wp.push_back(x);
+    }
+    wp.front() = qa;  // exact endpoints (OMPL copies them, but keep the caller's values bit-exact)
+    wp.back() = qb;
+    return wp;
+  }
+
+  void add_step(SequenceResult& res, SequenceStep st) {
+    st.t_start = res.steps.empty() ? 0.0 : res.steps.back().t_end;
+    st.t_end = st.t_start + st.trajectory.duration();
+    res.steps.push_back(std::move(st));
+  }
+
+  void motion(SequenceResult& res, const std::string& name, const std::string& phase, const Eigen::VectorXd& qa,
+              const Eigen::VectorXd& qb, const Attach& a, bool transfer, const std::string& what) {
+    SequenceStep st;
+    st.name = name;
+    st.phase = phase;
+    st.tool_attached = a.tool;
+    st.object_attached = a.object;
+    st.tool_in_contact = a.tool_contact;
+    st.object_in_contact = a.object_contact;
+    std::vector<Eigen::VectorXd> wp;
+    if (transfer) {
+      wp = rrt(qa, qb, a, st, what);
+    } else {
+      // Approach / retreat: the straight joint-space segment between two close IK solutions.
+      wp = {qa, qb};
+      const int k = std::max(2, static_cast<int>(std::ceil((qb - qa).cwiseAbs().maxCoeff() / 0.005)));
+      for (int i = 1; i < k; ++i) {
+        const Eigen::VectorXd q = qa + (qb - qa) * (static_cast<double>(i) / k);
+        const std::string c = scene_.check(q, a.tool, a.object, a.tool_contact, a.object_contact);
+        if (!c.empty()) throw Infeasible{what + ": the straight approach collides: " + c};
+      }
+    }
+    std::string why;
+    if (!time_path(wp, a, st, why))
+      throw Infeasible{what + ": no timed trajectory passed the checks after " + std::to_string(poses_.max_retime) +
+                       " retimings (" + where("planning.max_retime") + "); last: " + why};
+    add_step(res, std::move(st));
+  }
+
+  void dwell(SequenceResult& res, const std::string& name, const std::string& phase, const Eigen::VectorXd& q,
+             double T, const Attach& a) {
+    SequenceStep st;
+    st.name = name;
+    st.phase = phase;
+    st.tool_attached = a.tool;
+    st.object_attached = a.object;
+    st.tool_in_contact = a.tool_contact;
+    st.object_in_contact = a.object_contact;
+    Trajectory traj(m_.dof());
+    for (int i = 0; i < m_.dof(); ++i) traj.append(i, JerkSegment{0.0, T, q[i], 0.0, 0.0, 0.0});
+    traj.set_times(T, T);
+    st.trajectory = traj;
+    st.waypoints = {q};
+    st.waypoint_times = {0.0};
+    add_step(res, std::move(st));
+  }
+
+  void plan(SequenceResult& res) {
+    const int n = m_.dof();
+    const PneumaticTool& tool = pe_.tool();
+    // Start.
+    Eigen::VectorXd q0 = 0.5 * (m_.limits.q_min + m_.limits.q_max);
+    if (!setup_.config.start_q.empty()) q0 = Eigen::Map<const Eigen::VectorXd>(setup_.config.start_q.data(), n);
+    if (poses_.start) {
+      q0 = *poses_.start;
+      check_joint_positions(m_, q0, where("start.q"));
+    }
+    {
+      const std::string c = scene_.check(q0, false, false);
+      if (!c.empty()) throw Infeasible{where("start") + ": the start configuration collides: " + c};
+    }
+    const Attach none{}, tool_only{true, false, false, false}, both{true, true, false, false};
+    const Attach tool_put{true, false, true, false}, obj_put{true, true, false, true};
+    // Tool grasp and pre-grasp (tool frame backed off along its -z).
+    const Eigen::Isometry3d tool_tcp = poses_.tool.q ? fk(*poses_.tool.q) : poses_.tool.pose;
+    const Eigen::VectorXd q_tool = resolve(poses_.tool, tool_tcp, q0, none, "tool grasp pose");
+    const Eigen::Isometry3d tool_pre_tcp = fk(q_tool) * Eigen::Translation3d(0, 0, -poses_.tool_approach);
+    const Eigen::VectorXd q_tool_pre = ik(tool_pre_tcp, q_tool, tool_only, poses_.tool.key, "tool pre-grasp pose (" + num(poses_.tool_approach, 2) + " m back along the tool axis, tool attached)");
+    if (!scene_.check(q_tool_pre, false, false).empty())
+      throw Infeasible{where(poses_.tool.key) + ": tool pre-grasp pose collides without the tool: " + scene_.check(q_tool_pre, false, false)};
+    // Object: the pose is the cup face; the tool frame sits `length` behind it.
+    const Eigen::Isometry3d obj_tcp =
+        (poses_.object.q ? fk(*poses_.object.q) * Eigen::Translation3d(0, 0, tool.length) : poses_.object.pose) *
+        Eigen::Translation3d(0, 0, -tool.length);
+    SequencePose op = poses_.object;
+    const Eigen::VectorXd q_obj = resolve(op, obj_tcp, q_tool_pre, obj_put, "object pick pose (cup on the object)");
+    const Eigen::Isometry3d obj_pre_tcp = fk(q_obj) * Eigen::Translation3d(0, 0, -poses_.object_approach);
+    const Eigen::VectorXd q_obj_pre = ik(obj_pre_tcp, q_obj, both, poses_.object.key, "object lift pose (" + num(poses_.object_approach, 2) + " m back along the tool axis, object held)");
+    // The throw: plan_pneumatic from the lift pose, at rest.
+    Eigen::Vector3d target;
+    if (poses_.target) target = *poses_.target;
+    else if (setup_.config.default_target) target = *setup_.config.default_target;
+    else throw Error(where("throw.target") + ": missing, and " + setup_.config.file + " has no target_box.default_target");
+    ThrowQuery tq;
+    tq.box = setup_.config.env.box;
+    tq.box.center = target;
+    tq.current = JointState::zeros(n);
+    tq.current.q = q_obj_pre;
+    // plan_pneumatic checks a direct motion from query.current to the pose; the sequence only uses
+    // the pose (its own transfer is planned with OMPL below), so if no direct motion from the lift
+    // pose passes, the pose is planned from the start configuration instead.
+    const auto tp = Clock::now();
+    res.throw_plan = plan_pneumatic(setup_, tq, popt_);
+    if (!res.throw_plan.feasible) {
+      tq.current.q = q0;
+      ThrowPlan second = plan_pneumatic(setup_, tq, popt_);
+      if (second.feasible) res.throw_plan = second;
+      else res.throw_plan.reason = "from the lift pose: " + res.throw_plan.reason + "; from the start: " + second.reason;
+    }
+    timing_["throw_plan"] = ms_since(tp);
+    if (!res.throw_plan.feasible)
+      throw Infeasible{"throw to (" + num(target.x()) + ", " + num(target.y()) + ", " + num(target.z()) + ") (" +
+                       (poses_.target ? where("throw.target") : setup_.config.file + ": target_box.default_target") +
+                       ") is infeasible: " + res.throw_plan.reason};
+    const ThrowPlan& P = res.throw_plan;
+    const Eigen::VectorXd q_throw = P.candidate.q.head(n);
+    {
+      const std::string c = scene_.check(q_throw, true, true);
+      if (!c.empty()) throw Infeasible{"the planned throw pose " + vec(q_throw) + " collides with the tool and object held: " + c};
+    }
+    const double push_at = P.command.command_time - P.trajectory.target_time();
+    const double hold = P.trajectory.duration() - P.trajectory.target_time();
+
+    // The steps.
+    motion(res, "reach_tool", "reach_tool", q0, q_tool_pre, none, true, "reach_tool (start -> tool pre-grasp)");
+    motion(res, "approach_tool", "reach_tool", q_tool_pre, q_tool, none, false, "approach_tool (pre-grasp -> grasp)");
+    dwell(res, "grasp_tool", "grasp_tool", q_tool, poses_.grasp_time, tool_put);
+    res.commands.push_back({"gripper_close", res.steps.back().t_start, "grasp_tool"});
+    motion(res, "retreat_tool", "grasp_tool", q_tool, q_tool_pre, tool_put, false, "retreat_tool (tool out of its holder)");
+    motion(res, "reach_object", "reach_object", q_tool_pre, q_obj_pre, tool_only, true, "reach_object (tool pre-grasp -> object pre-pick)");
+    motion(res, "approach_object", "reach_object", q_obj_pre, q_obj, tool_only, false, "approach_object (pre-pick -> cup on the object)");
+    dwell(res, "pick", "pick", q_obj, poses_.vacuum_time, obj_put);
+    res.commands.push_back({"vacuum_on", res.steps.back().t_start, "pick"});
+    motion(res, "lift", "pick", q_obj, q_obj_pre, obj_put, false, "lift (object off its support)");
+    motion(res, "move_to_throw", "move_to_throw", q_obj_pre, q_throw, both, true, "move_to_throw (lift pose -> planned throw pose)");
+    dwell(res, "launch", "launch", q_throw, hold, both);
+    const double tc = res.steps.back().t_start + push_at;
+    res.commands.push_back({"vacuum_off", tc, "launch"});
+    SequenceCommand push{"push", tc, "launch", P.command.pressure_bar, P.command.valve_ms, 0};
+    push.voltage = tool.voltage_for(P.command.pressure_bar);
+    res.commands.push_back(push);
+    res.total_time = res.steps.back().t_end;
+  }
+
+  const Setup& setup_;
+  const RobotModel& m_;
+  const SequencePoses& poses_;
+  const PneumaticEffector& pe_;
+  SequenceScene scene_;
+  RobotWorkspace ws_;
+  KinematicLimits limits_;
+  PlannerOptions popt_;
+  std::map<std::string, double> timing_;
+};
+
+}  // namespace
+
+SequenceResult plan_sequence(const Setup& setup, const SequencePoses& poses) {
+  if (!setup.trajectory) throw Error(setup.config.file + ": plugins.trajectory is required for `throwkit sequence`");
+  if (!setup.flight) throw Error(setup.config.file + ": plugins.flight is required for `throwkit sequence`");
+  // OMPL: quiet, and seeded once per process (its RNG seed can only be set before first use).
+  static std::once_flag once;
+  std::call_once(once, [&] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    ompl::RNG::setSeed(poses.seed);
+  });
+  SequencePlanner sp(setup, poses);
+  return sp.run();
+}
+
+// -------------------------------------------------------------------------------------- JSON
+nlohmann::json sequence_json(const SequenceResult& r, const RobotModel& robot, double dt) {
+  using nlohmann::json;
+  auto arr = [](const Eigen::VectorXd& v) {
+    json a = json::array();
+    for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+    return a;
+  };
+  json j;
+  j["feasible"] = r.feasible;
+  j["reason"] = r.reason;
+  j["total_time"] = r.total_time;
+  j["joint_names"] = robot.joint_names;
+  json steps = json::array();
+  for (const auto& s : r.steps) {
+    json st;
+    st["name"] = s.name;
+    st["phase"] = s.phase;
+    st["t_start"] = s.t_start;
+    st["t_end"] = s.t_end;
+    st["duration"] = s.t_end - s.t_start;
+    st["tool_attached"] = s.tool_attached;
+    st["object_attached"] = s.object_attached;
+    st["tool_in_contact"] = s.tool_in_contact;
+    st["object_in_contact"] = s.object_in_contact;
+    json wp = json::array();
+    for (const auto& q : s.waypoints) wp.push_back(arr(q));
+    st["waypoints"] = wp;
+    st["waypoint_times"] = s.waypoint_times;
+    st["ompl_seconds"] = s.plan_seconds;
+    st["ompl_raw_states"] = s.raw_states;
+    st["retimes"] = s.retimes;
+    st["limit_scale"] = s.limit_scale;
+    st["fcl_samples"] = s.fcl_samples;
+    if (dt > 0) {
+      json smp = json::array();
+      const int k = static_cast<int>(std::ceil(s.trajectory.duration() / dt - 1e-9));
+      for (int i = 0; i <= k; ++i) {
+        const double t = std::min(i * dt, s.trajectory.duration());
+        const JointState x = s.trajectory.state_at(t);
+        smp.push_back({{"t", s.t_start + t}, {"q", arr(x.q)}, {"qd", arr(x.qd)}});
+      }
+      st["samples"] = smp;
+    }
+    steps.push_back(st);
+  }
+  j["steps"] = steps;
+  json cmds = json::array();
+  for (const auto& c : r.commands) {
+    json cj = {{"kind", c.kind}, {"time", c.time}, {"step", c.step}};
+    if (c.kind == "push") {
+      cj["pressure_bar"] = c.pressure_bar;
+      cj["valve_ms"] = c.valve_ms;
+      cj["voltage"] = c.voltage;
+    }
+    cmds.push_back(cj);
+  }
+  j["commands"] = cmds;
+  if (r.throw_plan.feasible) {
+    const auto& P = r.throw_plan;
+    j["throw"] = {{"q", arr(P.candidate.q)},
+                  {"pressure_bar", P.command.pressure_bar},
+                  {"valve_ms", P.command.valve_ms},
+                  {"tool_pose", arr(P.command.tool_pose)},
+                  {"target", arr(P.box.center)},
+                  {"release_position", arr(P.release.position)},
+                  {"release_velocity", arr(P.release.velocity)},
+                  {"predicted_landing", arr(P.predicted_landing)}};
+  }
+  j["timing_ms"] = r.timing_ms;
+  return j;
+}
+
+}  // namespace throwkit
