@@ -22,9 +22,10 @@ object:
 throw:
   target: [1.70, 0.0, -0.2]   # box centre, 0.85 m beyond the arm's reach [D4.5 3.3]
 obstacles:
-  # A low divider standing on the table between the tool holder and the pick area (assumed); the
-  # tool and the held object pass over it. (A taller one would block the planned throw pose.)
-  - {name: divider, center: [0.20, 0.0, 0.07], size: [0.14, 0.03, 0.14]}
+  # A divider standing on the table between the tool holder and the pick area (assumed): its top
+  # (0.24 m) is above the tool's cup on the direct joint path from the tool to the object, so the
+  # transfer must go around it.
+  - {name: divider, center: [0.24, 0.0, 0.12], size: [0.12, 0.03, 0.24]}
 planning:
   seed: 1
   time_budget: 2.0        # s of RRTConnect per transfer

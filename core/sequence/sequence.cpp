@@ -606,28 +606,51 @@ class SequencePlanner {
     tq.box.center = target;
     tq.current = JointState::zeros(n);
     tq.current.q = q_obj_pre;
-    // plan_pneumatic checks a direct motion from query.current to the pose; the sequence only uses
-    // the pose (its own transfer is planned with OMPL below), so if no direct motion from the lift
-    // pose passes, the pose is planned from the start configuration instead.
+    // plan_pneumatic picks the static pose nearest to query.current whose direct motion passes its
+    // checks; it knows neither the grasped tool nor the obstacles of the poses file. The sequence
+    // uses only the pose (its transfer is planned with OMPL below), so it asks from the lift pose,
+    // then from the start, then from a few seeded random configurations, and keeps the first
+    // planned pose that is collision-free in the sequence's scene.
     const auto tp = Clock::now();
-    res.throw_plan = plan_pneumatic(setup_, tq, popt_);
-    if (!res.throw_plan.feasible) {
-      tq.current.q = q0;
-      ThrowPlan second = plan_pneumatic(setup_, tq, popt_);
-      if (second.feasible) res.throw_plan = second;
-      else res.throw_plan.reason = "from the lift pose: " + res.throw_plan.reason + "; from the start: " + second.reason;
+    std::vector<Eigen::VectorXd> froms = {q_obj_pre, q0};
+    {
+      std::mt19937 rng(poses_.seed + 17);
+      for (int k = 0, tries = 0; k < 6 && tries < 200; ++tries) {
+        Eigen::VectorXd x(n);
+        for (int i = 0; i < n; ++i)
+          x[i] = m_.limits.q_min[i] + (m_.limits.q_max[i] - m_.limits.q_min[i]) *
+                                          std::uniform_real_distribution<double>(0.1, 0.9)(rng);
+        if (!scene_.check(x, true, true).empty()) continue;
+        froms.push_back(x);
+        ++k;
+      }
+    }
+    std::string throw_why;
+    bool found = false;
+    for (size_t k = 0; k < froms.size() && !found; ++k) {
+      tq.current.q = froms[k];
+      ThrowPlan tp_k = plan_pneumatic(setup_, tq, popt_);
+      const std::string from = k == 0 ? "from the lift pose" : k == 1 ? "from the start" : "from random configuration " + std::to_string(k - 1);
+      if (!tp_k.feasible) {
+        if (throw_why.empty()) throw_why = from + ": " + tp_k.reason;
+        continue;
+      }
+      const std::string c = scene_.check(tp_k.candidate.q.head(n), true, true);
+      if (!c.empty()) {
+        throw_why = from + ": the planned pose " + vec(tp_k.candidate.q) + " collides with the tool and object held: " + c;
+        continue;
+      }
+      res.throw_plan = tp_k;
+      found = true;
     }
     timing_["throw_plan"] = ms_since(tp);
-    if (!res.throw_plan.feasible)
+    if (!found)
       throw Infeasible{"throw to (" + num(target.x()) + ", " + num(target.y()) + ", " + num(target.z()) + ") (" +
                        (poses_.target ? where("throw.target") : setup_.config.file + ": target_box.default_target") +
-                       ") is infeasible: " + res.throw_plan.reason};
+                       ") is infeasible in the sequence's scene after " + std::to_string(froms.size()) +
+                       " planning queries; last: " + throw_why};
     const ThrowPlan& P = res.throw_plan;
     const Eigen::VectorXd q_throw = P.candidate.q.head(n);
-    {
-      const std::string c = scene_.check(q_throw, true, true);
-      if (!c.empty()) throw Infeasible{"the planned throw pose " + vec(q_throw) + " collides with the tool and object held: " + c};
-    }
     const double push_at = P.command.command_time - P.trajectory.target_time();
     const double hold = P.trajectory.duration() - P.trajectory.target_time();
 

@@ -291,6 +291,25 @@ TEST(Sequence, IndependentDenseCollisionCheck) {
   EXPECT_GT(min_self, 0.0) << min_self_at;
 }
 
+TEST(Sequence, DividerForcesADetour) {
+  // The example's divider blocks the direct joint-space motion from the tool to the object: the
+  // straight segment between reach_object's endpoints collides (checked here at 200 points), so the
+  // planner's path must leave it (>= 3 waypoints) -- and it passes the dense check above.
+  auto& f = fixture();
+  ASSERT_TRUE(f.result.feasible) << f.result.reason;
+  const SequenceScene scene(*f.setup, f.poses);
+  for (const auto& s : f.result.steps) {
+    if (s.name != "reach_object") continue;
+    const Eigen::VectorXd a = s.waypoints.front(), b = s.waypoints.back();
+    std::string hit;
+    for (int k = 0; k <= 200 && hit.empty(); ++k) hit = scene.check(a + (b - a) * (k / 200.0), true, false);
+    EXPECT_FALSE(hit.empty()) << "the direct path is free: the example does not exercise OMPL";
+    EXPECT_NE(hit.find("divider"), std::string::npos) << hit;
+    EXPECT_GE(s.waypoints.size(), 3u);
+    for (const auto& q : s.waypoints) EXPECT_EQ(scene.check(q, true, false), "");
+  }
+}
+
 TEST(Sequence, ValveCommandsInOrder) {
   auto& f = fixture();
   const auto& r = f.result;
