@@ -1,5 +1,7 @@
 #include "throwkit/planner.hpp"
 
+#include <Eigen/QR>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -223,7 +225,7 @@ namespace {
 // acceleration = gravity, from J qdd = a - Jdot qd), then brake. Every release in the window
 // leaves the object on the same flight.
 TrajectoryResult gravity_following(const Setup& setup, const KinematicLimits& lim, const ThrowCandidate& c,
-                                   const JointState& start, double w1, double w2) {
+                                   const JointState& start, double w1n, double w2n, double box_z) {
   TrajectoryResult out;
   const RobotModel& m = setup.robot;
   const int na = m.dof(), n = m.total_dof();
@@ -237,29 +239,241 @@ TrajectoryResult gravity_following(const Setup& setup, const KinematicLimits& li
     for (int k = 0; k < na; ++k) Jp.col(k) += J.block<3, 1>(3, k).cross(off);
     return Jp;
   };
-  const Eigen::VectorXd qa = c.q.head(na), qda = c.qd.head(na);
-  const double h = 1e-6;
-  const Eigen::Vector3d jdot_qd =
-      (point_jacobian(qa + h * qda) - point_jacobian(qa - h * qda)) / (2 * h) * qda;
+  const Eigen::VectorXd qa = c.q.head(na);
   const Eigen::Matrix<double, 3, Eigen::Dynamic> Jp = point_jacobian(qa);
-  const Eigen::Vector3d a_des(0, 0, -setup.config.env.gravity);
-  Eigen::VectorXd qdd = Eigen::VectorXd::Zero(n);
-  // Least acceleration relative to each joint's limit: qdd = D y with y the minimum-norm solution
-  // of (Jp D) y = a - Jdot qd, D = diag(qdd_max), i.e. the smallest sum of squared limit ratios.
-  // The limits themselves are checked below.
+  // The object's acceleration in flight at the release state (gravity, plus drag if the flight
+  // model has it): the tool point follows it through the window.
+  const Eigen::Vector3d p_rel = ws.tool.translation() + ws.tool.linear() * off_tool;
+  const Eigen::Vector3d v_rel = Jp * c.qd.head(na);
+  Eigen::Vector3d p_obj = p_rel, v_obj = v_rel;  // world: plus the mobile base's motion
+  if (m.base.present) {
+    p_obj.head<2>() += c.q.segment<2>(na);
+    v_obj.head<2>() += c.qd.segment<2>(na);
+  }
+  const Eigen::Vector3d a_des = setup.flight->acceleration({p_obj, v_obj});
+  // Window placement. The required window is [-w1n, w2n] around the nominal release, but any state
+  // on the arc is as good a "release" as the candidate's: the window may sit at [s - w1n, s + w2n]
+  // around the candidate state (nominal release at tau = s). The arc's speed |v + a tau| is convex
+  // in tau, least at the apex tau* = -v.a/|a|^2; over a 100 ms window at g the vertical velocity
+  // changes by 0.98 m/s, so a release rising at vz leaves the window start up to ~0.5 m/s faster.
+  // When the peak at s = 0 would break the Cartesian speed cap (2 % margin: the approach's run-in
+  // continues the arc backwards), centre the window on the apex, |s| <= 50 ms (the constant joint
+  // acceleration drifts off the arc with the cube of the distance from the candidate state).
+  const double cap = m.cartesian.max_speed > 0 ? 0.98 * m.cartesian.max_speed : std::numeric_limits<double>::infinity();
+  auto arc_peak = [&](double s) {
+    return std::max((v_rel + a_des * (s - w1n)).norm(), (v_rel + a_des * (s + w2n)).norm());
+  };
+  double shift = 0;
+  if (arc_peak(0) > cap && a_des.squaredNorm() > 0)
+    shift = std::clamp(-v_rel.dot(a_des) / a_des.squaredNorm() - 0.5 * (w2n - w1n), -0.05, 0.05);
+  if (arc_peak(shift) > cap) {
+    out.reason = "window cartesian speed: the arc reaches " + std::to_string(arc_peak(shift)) +
+                 " m/s in the window > 98 % of the cap " + std::to_string(m.cartesian.max_speed) + " m/s";
+    return out;
+  }
+  const double w1 = w1n - shift, w2 = w2n + shift;  // the window around the candidate state
+  // Joint motion through the window for a release joint velocity qd (Jp qd = v_rel): the least
+  // acceleration relative to each joint's limit, qdd = D y with y the minimum-norm solution of
+  // (Jp D) y = a - Jdot(qd) qd, D = diag(qdd_max) (the smallest sum of squared limit ratios).
+  //
+  // Where the exact arc needs more than the joints can give, the tool may deviate from it along
+  // the iso-landing direction n: the landing point's derivative with respect to the release time
+  // is L_p v + L_v a (L_p, L_v: landing Jacobians w.r.t. release position and velocity), which is
+  // zero on the arc (a = a_des), so a = a_des + lambda n with L_v n = 0 keeps it zero to first
+  // order. The tolerated window is then measured by flying releases, as for every plan.
   const Eigen::VectorXd dscale = lim.qdd_max.head(na);
-  const Eigen::MatrixXd Js = Jp * dscale.asDiagonal();
-  qdd.head(na) = dscale.asDiagonal() * Js.completeOrthogonalDecomposition().solve(a_des - jdot_qd);
+  const Eigen::MatrixXd A7 = Jp * dscale.asDiagonal();
+  Eigen::Vector3d n_iso = Eigen::Vector3d::Zero();
+  {
+    auto landing = [&](const Eigen::Vector3d& v, Eigen::Vector2d& xy) {
+      const double t = setup.flight->time_to_height({p_obj, v}, box_z, 10.0);
+      if (!(t > 0)) return false;
+      xy = setup.flight->propagate({p_obj, v}, t).p.head<2>();
+      return true;
+    };
+    Eigen::Matrix<double, 2, 3> Lv;
+    Eigen::Vector2d l0, l1;
+    bool ok = landing(v_obj, l0);
+    for (int k = 0; k < 3 && ok; ++k) {
+      Eigen::Vector3d dv = v_obj;
+      dv[k] += 1e-4;
+      ok = landing(dv, l1);
+      Lv.col(k) = (l1 - l0) / 1e-4;
+    }
+    if (ok) {
+      const Eigen::Vector3d cr = Lv.row(0).transpose().cross(Lv.row(1).transpose());
+      if (cr.norm() > 1e-12) n_iso = cr.normalized();
+    }
+  }
+  const double lambda_ref = 10.0;  // m/s^2 of deviation counted like one joint at its limit
+  Eigen::MatrixXd A8(3, na + 1);
+  A8 << A7, -n_iso / lambda_ref;
+  // min max_i |y_i| subject to A y = b (A: 3 x k), exactly: the LP's optimum lies at a vertex,
+  // where at least k - 2 entries sit at +-t; enumerate the two free entries and the others' signs
+  // (a 3x3 solve each) and keep the smallest feasible t. Falls back to the minimum 2-norm solution.
+  auto minmax = [](const Eigen::MatrixXd& A, const Eigen::Vector3d& b) -> Eigen::VectorXd {
+    const int k = static_cast<int>(A.cols());
+    Eigen::VectorXd best = A.completeOrthogonalDecomposition().solve(b);
+    double best_t = best.cwiseAbs().maxCoeff();
+    Eigen::VectorXd y(k);
+    for (int f1 = 0; f1 < k; ++f1)
+      for (int f2 = f1 + 1; f2 < k; ++f2)
+        for (int mask = 0; mask < (1 << (k - 2)); ++mask) {
+          Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+          for (int i = 0, bit = 0; i < k; ++i) {
+            if (i == f1 || i == f2) continue;
+            sum += ((mask >> bit++) & 1 ? 1.0 : -1.0) * A.col(i);
+          }
+          Eigen::Matrix3d M;
+          M << sum, A.col(f1), A.col(f2);
+          const double det = M.determinant();
+          if (std::abs(det) < 1e-12) continue;
+          const Eigen::Vector3d x = M.inverse() * b;
+          const double t = x[0];
+          if (!(t >= 0) || t >= best_t || std::abs(x[1]) > t * (1 + 1e-9) || std::abs(x[2]) > t * (1 + 1e-9))
+            continue;
+          for (int i = 0, bit = 0; i < k; ++i) {
+            if (i == f1) y[i] = x[1];
+            else if (i == f2) y[i] = x[2];
+            else y[i] = ((mask >> bit++) & 1 ? 1.0 : -1.0) * t;
+          }
+          if ((A * y - b).norm() > 1e-9 * (1 + b.norm())) continue;
+          best = y;
+          best_t = t;
+        }
+    return best;
+  };
+  const double h = 1e-6;
+  // Least 2-norm of the limit ratios when that stays within the limits (smallest accelerations
+  // overall); otherwise the least largest ratio on the exact arc, then with the iso-landing
+  // deviation (`exact` = false: the cheap 2-norm forms, for the search below).
+  const auto solve7 = A7.completeOrthogonalDecomposition();
+  const auto solve8 = A8.completeOrthogonalDecomposition();
+  auto accel_for = [&](const Eigen::VectorXd& qda, bool exact) -> Eigen::VectorXd {
+    const Eigen::Vector3d jdot_qd =
+        (point_jacobian(qa + h * qda) - point_jacobian(qa - h * qda)) / (2 * h) * qda;
+    const Eigen::Vector3d b = a_des - jdot_qd;
+    Eigen::VectorXd y = solve7.solve(b);
+    const bool iso = n_iso.squaredNorm() > 0;
+    if (y.cwiseAbs().maxCoeff() <= 1 || !exact) {
+      if (y.cwiseAbs().maxCoeff() > 1 && iso) y = solve8.solve(b).head(na);
+      return dscale.asDiagonal() * y;
+    }
+    // Exact: the interval of each joint's acceleration that keeps it, and the velocity and
+    // position at both window ends, within the limits; centre c, half-width r; qdd = c + r x with
+    // the least max |x_i| (<= 1: every bound holds).
+    Eigen::VectorXd lo = -lim.qdd_max.head(na), hi = lim.qdd_max.head(na);
+    bool empty = false;
+    for (int i = 0; i < na; ++i) {
+      const double q0 = c.q[i], v0 = qda[i], vm = lim.qd_max[i];
+      if (w2 > 1e-9) {
+        lo[i] = std::max({lo[i], (-vm - v0) / w2, 2 * (lim.q_min[i] - q0 - v0 * w2) / (w2 * w2)});
+        hi[i] = std::min({hi[i], (vm - v0) / w2, 2 * (lim.q_max[i] - q0 - v0 * w2) / (w2 * w2)});
+      }
+      if (w1 > 1e-9) {
+        lo[i] = std::max({lo[i], (v0 - vm) / w1, 2 * (lim.q_min[i] - q0 + v0 * w1) / (w1 * w1)});
+        hi[i] = std::min({hi[i], (v0 + vm) / w1, 2 * (lim.q_max[i] - q0 + v0 * w1) / (w1 * w1)});
+      }
+      if (!(hi[i] - lo[i] > 1e-9)) empty = true;
+    }
+    if (empty) return dscale.asDiagonal() * minmax(A7, b);
+    const Eigen::VectorXd cen = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+    const Eigen::MatrixXd Ar = Jp * half.asDiagonal();
+    const Eigen::Vector3d rhs = b - Jp * cen;
+    Eigen::VectorXd x = minmax(Ar, rhs);
+    if (x.cwiseAbs().maxCoeff() > 1 && iso) {
+      Eigen::MatrixXd Ar8(3, na + 1);
+      Ar8 << Ar, -n_iso / lambda_ref;
+      x = minmax(Ar8, rhs).head(na);
+    }
+    return cen + half.cwiseProduct(x);
+  };
+  // Score of a release joint velocity: the largest ratio to its limit of the window's joint
+  // accelerations and end velocities, and (penalised) how far the window, the run-up into it and
+  // the braking after it (at full deceleration, 25 % allowance for the jerk ramp) leave the joint
+  // ranges. <= 1 with no penalty: the window's limits hold.
+  struct Motion {
+    Eigen::VectorXd qd, qdd;
+    double ratio = std::numeric_limits<double>::infinity(), pos = std::numeric_limits<double>::infinity();
+    double score() const { return ratio + 20 * std::max(0.0, pos); }
+  };
+  auto evaluate = [&](const Eigen::VectorXd& qda, bool exact) {
+    Motion mo;
+    mo.qd = Eigen::VectorXd::Zero(n);
+    mo.qd.head(na) = qda;
+    if (n > na) mo.qd.tail(n - na) = c.qd.tail(n - na);
+    mo.qdd = Eigen::VectorXd::Zero(n);
+    mo.qdd.head(na) = accel_for(qda, exact);
+    mo.ratio = 0;
+    mo.pos = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      const double dd = mo.qdd[i], a0 = mo.qd[i] - dd * w1, b0 = mo.qd[i] + dd * w2;
+      mo.ratio = std::max({mo.ratio, std::abs(dd) / lim.qdd_max[i], std::abs(a0) / lim.qd_max[i],
+                           std::abs(b0) / lim.qd_max[i]});
+      const double qa0 = c.q[i] - mo.qd[i] * w1 + 0.5 * dd * w1 * w1;
+      const double qb0 = c.q[i] + mo.qd[i] * w2 + 0.5 * dd * w2 * w2;
+      double lo = std::min(qa0, qb0), hi = std::max(qa0, qb0);
+      if (dd != 0) {
+        const double tau = -mo.qd[i] / dd;
+        if (tau > -w1 && tau < w2) {
+          const double e = c.q[i] + mo.qd[i] * tau + 0.5 * dd * tau * tau;
+          lo = std::min(lo, e);
+          hi = std::max(hi, e);
+        }
+      }
+      const double run = 1.25 * a0 * a0 / (2 * lim.qdd_max[i]), stop = 1.25 * b0 * b0 / (2 * lim.qdd_max[i]);
+      lo = std::min({lo, a0 > 0 ? qa0 - run : qa0, b0 < 0 ? qb0 - stop : qb0});
+      hi = std::max({hi, a0 < 0 ? qa0 + run : qa0, b0 > 0 ? qb0 + stop : qb0});
+      mo.pos = std::max(mo.pos, std::max(lim.q_min[i] - lo, hi - lim.q_max[i]) / (lim.q_max[i] - lim.q_min[i]));
+    }
+    return mo;
+  };
+  // The release velocity fixes only Jp qd; its null space (na - 3 dimensions) is free. Search it
+  // (compass search in joint velocities scaled by their limits) from the weighted minimum-norm
+  // solution and from the proposer's qd (which sits on the velocity zonotope's facet, i.e. at the
+  // joint velocity limits, and so tends to need large centripetal corrections), keep the best.
+  const Eigen::VectorXd vscale = lim.qd_max.head(na);
+  const Eigen::MatrixXd Jv = Jp * vscale.asDiagonal();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jv, Eigen::ComputeFullV);
+  const Eigen::MatrixXd null_basis = svd.matrixV().rightCols(na - 3);  // scaled coordinates
+  const Eigen::VectorXd u_min = Jv.completeOrthogonalDecomposition().solve(v_rel);
+  const Eigen::VectorXd u_cand = c.qd.head(na).cwiseQuotient(vscale);
+  Motion best = evaluate(c.qd.head(na), true);
+  for (const Eigen::VectorXd& u0 : {u_min, u_cand}) {
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(na - 3);
+    Motion cur = evaluate(vscale.asDiagonal() * (u0 + null_basis * z), false);
+    for (double step = 0.25; step > 0.01; step *= 0.5) {
+      bool improved = true;
+      for (int it = 0; improved && it < 12; ++it) {
+        improved = false;
+        for (int k = 0; k < na - 3; ++k)
+          for (double sgn : {1.0, -1.0}) {
+            Eigen::VectorXd zt = z;
+            zt[k] += sgn * step;
+            Motion mt = evaluate(vscale.asDiagonal() * (u0 + null_basis * zt), false);
+            if (mt.score() < cur.score() - 1e-9) {
+              cur = std::move(mt);
+              z = zt;
+              improved = true;
+            }
+          }
+      }
+    }
+    cur = evaluate(cur.qd.head(na), true);
+    if (cur.score() < best.score()) best = std::move(cur);
+  }
+  const Eigen::VectorXd& qd_rel = best.qd;
+  const Eigen::VectorXd& qdd = best.qdd;
   for (int i = 0; i < na; ++i)
     if (std::abs(qdd[i]) > lim.qdd_max[i]) {
-      out.reason = "gravity-following release needs joint " + std::to_string(i + 1) + " acceleration " +
+      out.reason = "window acceleration: joint " + std::to_string(i + 1) + " needs " +
                    std::to_string(qdd[i]) + " > limit " + std::to_string(lim.qdd_max[i]);
       return out;
     }
   auto state = [&](double tau) {
     JointState s;
-    s.q = c.q + c.qd * tau + 0.5 * qdd * tau * tau;
-    s.qd = c.qd + qdd * tau;
+    s.q = c.q + qd_rel * tau + 0.5 * qdd * tau * tau;
+    s.qd = qd_rel + qdd * tau;
     s.qdd = qdd;
     return s;
   };
@@ -267,7 +481,7 @@ TrajectoryResult gravity_following(const Setup& setup, const KinematicLimits& li
   for (int i = 0; i < n; ++i) {
     double lo = std::min(sa.q[i], sb.q[i]), hi = std::max(sa.q[i], sb.q[i]);
     if (qdd[i] != 0) {
-      const double tau = -c.qd[i] / qdd[i];  // extremum of the quadratic
+      const double tau = -qd_rel[i] / qdd[i];  // extremum of the quadratic
       if (tau > -w1 && tau < w2) {
         const double e = state(tau).q[i];
         lo = std::min(lo, e);
@@ -276,25 +490,53 @@ TrajectoryResult gravity_following(const Setup& setup, const KinematicLimits& li
     }
     if (lo < lim.q_min[i] || hi > lim.q_max[i] || std::abs(sa.qd[i]) > lim.qd_max[i] ||
         std::abs(sb.qd[i]) > lim.qd_max[i]) {
-      out.reason = "gravity-following window leaves the limits of joint " + std::to_string(i + 1);
+      out.reason = std::string("window ") + (lo < lim.q_min[i] || hi > lim.q_max[i] ? "position" : "velocity") +
+                   " limits: gravity-following window leaves the limits of joint " + std::to_string(i + 1);
       return out;
     }
   }
+  // The time-optimal joint approach can pass the tool's Cartesian speed cap mid-way (joints
+  // synchronised in joint space, not along a Cartesian path); if it does, retry with lower joint
+  // velocity limits (never below the window start's own velocities). The verifier checks the result.
+  auto approach_peak = [&](const Trajectory& tr) {
+    double peak = 0;
+    Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, na);
+    Eigen::VectorXd q(n), qd(n), qdd(n);
+    for (double t = 0; t <= tr.duration(); t += 0.002) {
+      tr.sample(t, q, qd, qdd);
+      jacobian(m, ws, q.head(na), J);
+      Eigen::Vector3d v = J.topRows<3>() * qd.head(na);
+      if (n == na + 2) v.head<2>() += qd.tail<2>();
+      peak = std::max(peak, v.norm());
+    }
+    return peak;
+  };
   TrajectoryResult approach = setup.trajectory->generate({start, sa, false}, lim);
+  if (approach.ok && m.cartesian.max_speed > 0) {
+    for (double f : {0.75, 0.55, 0.4}) {
+      if (approach_peak(approach.trajectory) <= 0.995 * m.cartesian.max_speed) break;
+      KinematicLimits slow = lim;
+      for (int i = 0; i < n; ++i) slow.qd_max[i] = std::max(f * lim.qd_max[i], 1.001 * std::abs(sa.qd[i]));
+      TrajectoryResult r = setup.trajectory->generate({start, sa, false}, slow);
+      if (!r.ok) break;
+      r.compute_seconds += approach.compute_seconds;
+      approach = std::move(r);
+    }
+  }
   if (!approach.ok) {
-    out.reason = "approach to the window start: " + approach.reason;
+    out.reason = "approach: to the window start: " + approach.reason;
     return out;
   }
   TrajectoryResult brake = setup.trajectory->generate({sb, sb, true}, lim);
   if (!brake.ok) {
-    out.reason = "braking after the window: " + brake.reason;
+    out.reason = "braking: after the window: " + brake.reason;
     return out;
   }
   Trajectory window(n);
   for (int i = 0; i < n; ++i) window.append(i, JerkSegment{0.0, w1 + w2, sa.q[i], sa.qd[i], qdd[i], 0.0});
-  window.set_times(w1, w1 + w2);
+  window.set_times(w1n, w1 + w2);
   Trajectory t = approach.trajectory;
-  const double t_rel = t.duration() + w1;
+  const double t_rel = t.duration() + w1n;
   t.append_trajectory(window);
   t.append_trajectory(brake.trajectory);
   t.set_times(t_rel, t.duration());
@@ -414,12 +656,15 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
     req.target = {c.q, c.qd, Eigen::VectorXd::Zero(n)};
     req.braking = true;
     auto tt = Clock::now();
-    TrajectoryResult res = opt_.robust ? gravity_following(setup_, limits_, c, current, w1, w2)
+    TrajectoryResult res = opt_.robust ? gravity_following(setup_, limits_, c, current, w1, w2, q.box.center.z())
                                        : setup_.trajectory->generate(req, limits_);
     t_traj += ms_since(tt);
     ++plan.trajectories;
     if (!res.ok) {
-      reasons.add("trajectory generation", res.reason);
+      // robust: the stage inside the gravity-following construction (text before the first ':')
+      std::string stage = "trajectory generation";
+      if (opt_.robust) stage += " [" + res.reason.substr(0, res.reason.find(':')) + "]";
+      reasons.add(stage, res.reason);
       continue;
     }
     const Trajectory& traj = res.trajectory;
@@ -443,7 +688,12 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
     auto viol = verify(traj, m, vopt);
     t_verify += ms_since(tt);
     if (viol) {
-      reasons.add("verifier", viol->message());
+      std::string stage = "verifier";
+      if (opt_.robust)  // which part of the robust motion breaks which limit
+        stage += " [" + viol->quantity + (viol->time < t_rel - w1 - 1e-9 ? " in the approach]"
+                                          : viol->time > t_rel + w2 + 1e-9 ? " in the braking]"
+                                                                           : " in the window]");
+      reasons.add(stage, viol->message());
       continue;
     }
     tt = Clock::now();
