@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
+#include <map>
 #include <random>
 
 #include "command.hpp"
@@ -14,6 +16,14 @@
 
 namespace throwkit::cli {
 namespace {
+
+// CPU time of the calling thread (ms): less disturbed than wall time by other processes on a
+// shared machine (time spent descheduled does not count).
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return NAN;
@@ -59,19 +69,26 @@ CommandRegistration reg_bench(80, [](CLI::App& app) {
       double r = dist(rng), th = az(rng);
       targets.emplace_back(r * std::cos(th), r * std::sin(th), height(rng));
     }
-    std::vector<double> lat, lat_ex, lat_feasible;
+    std::vector<double> lat, lat_ex, lat_feasible, cpu, cpu_ex;
+    std::map<std::string, std::vector<double>> stages;  // timing_ms per stage, best-first planner
     int feasible = 0, feasible_nocap = 0, same_best = 0, both = 0;
     {
       Progress prog("bench plan", targets.size(), !a->json);
       for (const auto& t : targets) {
         ThrowQuery q = planner.make_query(t);
+        double c0 = thread_cpu_ms();
         auto t0 = Clock::now();
         ThrowPlan p = planner.plan(q);
         double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        cpu.push_back(thread_cpu_ms() - c0);
         lat.push_back(ms);
+        for (const auto& [k, v] : p.timing_ms)
+          if (k != "total" && k != "hold_s") stages[k].push_back(v);
+        c0 = thread_cpu_ms();
         t0 = Clock::now();
         ThrowPlan pe = exhaustive.plan(q);
         lat_ex.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+        cpu_ex.push_back(thread_cpu_ms() - c0);
         if (p.feasible) {
           ++feasible;
           lat_feasible.push_back(ms);
@@ -101,6 +118,9 @@ CommandRegistration reg_bench(80, [](CLI::App& app) {
         {"median_ms", percentile(lat, 0.5)},
         {"p99_ms", percentile(lat, 0.99)},
         {"median_ms_feasible", percentile(lat_feasible, 0.5)},
+        {"cpu_median_ms", percentile(cpu, 0.5)},
+        {"cpu_p99_ms", percentile(cpu, 0.99)},
+        {"exhaustive_cpu_median_ms", percentile(cpu_ex, 0.5)},
         {"exhaustive_median_ms", percentile(lat_ex, 0.5)},
         {"exhaustive_p99_ms", percentile(lat_ex, 0.99)},
         {"speedup_vs_exhaustive", percentile(lat_ex, 0.5) / percentile(lat, 0.5)},
@@ -110,6 +130,9 @@ CommandRegistration reg_bench(80, [](CLI::App& app) {
         {"replan_hz", a->replan_steps / replan_total},
         {"replan_feasible_share", static_cast<double>(replan_ok) / a->replan_steps},
         {"threads", 1}};
+    nlohmann::json st = nlohmann::json::object();
+    for (const auto& [k, v] : stages) st[k] = {{"median_ms", percentile(v, 0.5)}, {"p99_ms", percentile(v, 0.99)}};
+    j["stage_ms"] = st;
     if (a->json) {
       print_json(j);
     } else {

@@ -331,6 +331,25 @@ void Brt::index_runs() {
     runs_[2 * k] = m0;
     runs_[2 * k + 1] = m1;
   }
+  nz_ = g.nz(), ng_ = g.ngamma(), nv_ = nv;
+  // Search starts for the inversion (see query()): any start gives the same result, these make
+  // the walk from it short.
+  bucket_start_.assign(nodes * kBuckets, 0);
+  bucket_scale_.assign(nodes, 0.0f);
+  for (std::size_t k = 0; k < nodes; ++k) {
+    const Node* n = &index_[k * nv];
+    const int m0 = runs_[2 * k], m1 = runs_[2 * k + 1];
+    if (m0 >= nv || m1 <= m0) continue;
+    const double d0 = n[m0].d, span = static_cast<double>(n[m1].d) - d0;
+    if (!(span > 0)) continue;
+    bucket_scale_[k] = static_cast<float>(kBuckets / span);
+    int idx = m0;
+    for (int b = 0; b < kBuckets; ++b) {
+      const double edge = d0 + span * b / kBuckets;
+      while (idx + 1 <= m1 - 1 && n[idx + 1].d <= edge) ++idx;
+      bucket_start_[k * kBuckets + b] = static_cast<std::uint16_t>(idx);
+    }
+  }
 }
 
 std::span<const BrtState> Brt::bin(int iz, int ig) const {
@@ -353,9 +372,147 @@ struct NodeHit {
 }  // namespace
 
 RequiredSpeed Brt::required_speed(double r, double z, double gamma) const {
+  return query(r, z, gamma, true);
+}
+
+RequiredSpeed Brt::required_speed_core(double r, double z, double gamma) const {
+  return query(r, z, gamma, false);
+}
+
+namespace {
+// Lower bound of the required speed from per-node bounds of w = 1/v^2 over a patch (see
+// Brt::speed_lower_bound): the node sets of the gamma interpolation, each usable only when all its
+// nodes reach the patch; weights >= 0 take the nodes' largest w, weights < 0 the smallest (the z
+// weights (1 - wz, wz) make a value between the two rows' values).
+struct Wb {
+  bool reach = false;
+  double wmax = 0, wmin = 0;
+};
+template <class NodeW>
+double bound_from_nodes(int ig, int ng, double wg, NodeW&& node_w) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double t1 = wg, t2 = wg * wg, t3 = t2 * wg;
+  double best_ub = -inf;
+  auto try_set = [&](int first, int count) {
+    if (first < 0 || first + count - 1 > ng - 1) return;
+    double cw[4];
+    if (count == 4) {
+      cw[0] = 0.5 * (-t1 + 2 * t2 - t3);
+      cw[1] = 0.5 * (2 - 5 * t2 + 3 * t3);
+      cw[2] = 0.5 * (t1 + 4 * t2 - 3 * t3);
+      cw[3] = 0.5 * (-t2 + t3);
+    } else if (count == 3 && first == ig) {
+      cw[0] = 0.5 * (t1 - 1) * (t1 - 2);
+      cw[1] = -t1 * (t1 - 2);
+      cw[2] = 0.5 * t1 * (t1 - 1);
+    } else if (count == 3) {
+      cw[0] = 0.5 * t1 * (t1 - 1);
+      cw[1] = 1 - t2;
+      cw[2] = 0.5 * t1 * (t1 + 1);
+    } else {
+      cw[0] = 1 - t1;
+      cw[1] = t1;
+    }
+    double ub = 0;
+    for (int b = 0; b < count; ++b) {
+      const Wb w0 = node_w(0, first + b), w1 = node_w(1, first + b);
+      if (!w0.reach || !w1.reach) return;  // this set is never used in the patch
+      ub += cw[b] >= 0 ? cw[b] * std::max(w0.wmax, w1.wmax) : cw[b] * std::min(w0.wmin, w1.wmin);
+    }
+    best_ub = std::max(best_ub, ub);
+  };
+  try_set(ig - 1, 4);
+  try_set(ig, 3);
+  try_set(ig - 1, 3);
+  try_set(ig, 2);
+  if (!(best_ub > 0)) return inf;  // every usable set gives w <= 0 (Unreachable), or none is usable
+  // Rounding of the interpolation: a relative safety margin far above double precision.
+  return (1.0 - 1e-9) / std::sqrt(best_ub);
+}
+}  // namespace
+
+double Brt::speed_lower_bound(double d_lo, double d_hi, int iz, double gamma) const {
+  const double inf = std::numeric_limits<double>::infinity();
+  const BrtIndexGrid& g = params_.index;
+  const int ng = ng_, nv = nv_;
+  if (!(d_lo <= d_hi) || iz < 0 || iz > nz_ - 2 || !std::isfinite(gamma)) return 0.0;
+  const double fg = (gamma - g.gamma_min) / g.gamma_step;
+  if (fg < 0 || fg > ng - 1) return inf;  // OutsideIndex
+  const int ig = std::min(static_cast<int>(fg), ng - 2);
+  auto node_w = [&](int row, int jg) {
+    Wb out;
+    const std::size_t node = static_cast<std::size_t>(iz + row) * ng + jg;
+    const Node* n = &index_[node * nv];
+    const int m0 = runs_[2 * node], m1 = runs_[2 * node + 1];
+    if (m0 >= nv) return out;
+    const double a = std::max(d_lo, static_cast<double>(n[m0].d));
+    const double b = std::min(d_hi, static_cast<double>(n[m1].d));
+    if (!(a <= b)) return out;
+    // The node's speed rises with d (linear between grid speeds): at a it is at least the grid
+    // speed at or below a, at b at most the grid speed at or above b.
+    int lo = m0;
+    while (lo + 1 <= m1 && n[lo + 1].d <= a) ++lo;
+    int hi = m0;
+    while (hi < m1 && n[hi].d < b) ++hi;
+    const double vlo = g.speed_min + lo * g.speed_step, vhi = g.speed_min + hi * g.speed_step;
+    out.reach = true;
+    out.wmax = 1.0 / (vlo * vlo);
+    out.wmin = 1.0 / (vhi * vhi);
+    return out;
+  };
+  return bound_from_nodes(ig, ng, fg - ig, node_w);
+}
+
+void Brt::speed_lower_bounds(double dd, int nd, int iz, double gamma, double* out) const {
+  const double inf = std::numeric_limits<double>::infinity();
+  const BrtIndexGrid& g = params_.index;
+  const int ng = ng_, nv = nv_;
+  if (nd <= 0) return;
+  if (!(dd > 0) || iz < 0 || iz > nz_ - 2 || !std::isfinite(gamma)) {
+    std::fill(out, out + nd, 0.0);
+    return;
+  }
+  const double fg = (gamma - g.gamma_min) / g.gamma_step;
+  if (fg < 0 || fg > ng - 1) {
+    std::fill(out, out + nd, inf);
+    return;
+  }
+  const int ig = std::min(static_cast<int>(fg), ng - 2);
+  // Per node of the interpolation (2 rows x columns ig-1..ig+2): the bounds for every bin, by
+  // pointers that only move forwards as the bins advance.
+  std::vector<Wb> nb(static_cast<std::size_t>(8) * nd);
+  for (int row = 0; row < 2; ++row)
+    for (int c = 0; c < 4; ++c) {
+      const int jg = ig - 1 + c;
+      if (jg < 0 || jg > ng - 1) continue;
+      const std::size_t node = static_cast<std::size_t>(iz + row) * ng + jg;
+      const Node* n = &index_[node * nv];
+      const int m0 = runs_[2 * node], m1 = runs_[2 * node + 1];
+      if (m0 >= nv) continue;
+      int lo = m0, hi = m0;
+      for (int k = 0; k < nd; ++k) {
+        const double a = std::max(k * dd - 1e-9, static_cast<double>(n[m0].d));
+        const double b = std::min((k + 1) * dd + 1e-9, static_cast<double>(n[m1].d));
+        if (!(a <= b)) continue;
+        while (lo + 1 <= m1 && n[lo + 1].d <= a) ++lo;
+        while (hi < m1 && n[hi].d < b) ++hi;
+        const double vlo = g.speed_min + lo * g.speed_step, vhi = g.speed_min + hi * g.speed_step;
+        Wb& w = nb[(row * 4 + c) * static_cast<std::size_t>(nd) + k];
+        w.reach = true;
+        w.wmax = 1.0 / (vlo * vlo);
+        w.wmin = 1.0 / (vhi * vhi);
+      }
+    }
+  for (int k = 0; k < nd; ++k) {
+    auto node_w = [&](int row, int jg) { return nb[(row * 4 + (jg - ig + 1)) * static_cast<std::size_t>(nd) + k]; };
+    out[k] = bound_from_nodes(ig, ng, fg - ig, node_w);
+  }
+}
+
+RequiredSpeed Brt::query(double r, double z, double gamma, bool edges) const {
   RequiredSpeed out;
   const BrtIndexGrid& g = params_.index;
-  const int nz = g.nz(), ng = g.ngamma(), nv = g.nspeed();
+  const int nz = nz_, ng = ng_, nv = nv_;
   if (!std::isfinite(r) || !std::isfinite(z) || !std::isfinite(gamma)) return out;
   const double fz = (z - g.z_min) / g.z_step, fg = (gamma - g.gamma_min) / g.gamma_step;
   if (fz < 0 || fg < 0 || fz > nz - 1 || fg > ng - 1) return out;
@@ -379,10 +536,20 @@ RequiredSpeed Brt::required_speed(double r, double z, double gamma) const {
       h = {true, std::numeric_limits<double>::infinity(), n[m1].t, n[m1].lrd, n[m1].lzd};
       return true;
     }
-    int lo = m0, hi = m1;  // n[lo].d <= target <= n[hi].d
-    while (hi - lo > 1) {
-      const int mid = (lo + hi) / 2;
-      (n[mid].d <= target ? lo : hi) = mid;
+    // lo: the last index in [m0, m1 - 1] with n[lo].d <= target (m0 when m1 == m0), hi = lo + 1:
+    // what a bisection of the (strictly increasing) run gives, found by a short walk from the
+    // bucket's start.
+    int lo = m0, hi = m1;
+    if (m1 > m0) {
+      const float scale = bucket_scale_[node];
+      if (scale > 0) {
+        const double fb = (target - n[m0].d) * scale;
+        const int b = fb <= 0 ? 0 : (fb >= kBuckets - 1 ? kBuckets - 1 : static_cast<int>(fb));
+        lo = bucket_start_[node * kBuckets + b];
+      }
+      while (lo > m0 && n[lo].d > target) --lo;
+      while (lo + 1 <= m1 - 1 && n[lo + 1].d <= target) ++lo;
+      hi = lo + 1;
     }
     const double span = static_cast<double>(n[hi].d) - n[lo].d;
     const double w = hi == lo || span <= 0 ? 0.0 : (target - n[lo].d) / span;
@@ -456,7 +623,7 @@ RequiredSpeed Brt::required_speed(double r, double z, double gamma) const {
   out.landing_zd = lzd;
   const double a = params_.landing.half_opening;
   double wmin = 0, wmax = 0;
-  for (int q = 0; q < nn; ++q) {
+  for (int q = 0; q < nn && edges; ++q) {
     NodeHit e;
     invert(nodes_z[q], nodes_g[q], -r - a, true, true, e);
     wmin += wgt[q] / (e.v * e.v);
@@ -464,8 +631,10 @@ RequiredSpeed Brt::required_speed(double r, double z, double gamma) const {
     wmax += std::isinf(e.v) ? 0.0 : wgt[q] / (e.v * e.v);
     if (std::isinf(e.v)) wmax = -1e300;  // some node cannot reach the far edge: unbounded
   }
-  out.speed_min = std::min(v, 1.0 / std::sqrt(std::max(wmin, 1e-300)));
-  out.speed_max = wmax > 0 ? std::max(v, 1.0 / std::sqrt(wmax)) : std::numeric_limits<double>::infinity();
+  if (edges) {
+    out.speed_min = std::min(v, 1.0 / std::sqrt(std::max(wmin, 1e-300)));
+    out.speed_max = wmax > 0 ? std::max(v, 1.0 / std::sqrt(wmax)) : std::numeric_limits<double>::infinity();
+  }
   if (std::abs(v * std::cos(gamma)) > params_.max_rdot || std::abs(v * std::sin(gamma)) > params_.max_zdot)
     out.status = RequiredSpeed::Status::TooFast;
   else if (t > params_.horizon)

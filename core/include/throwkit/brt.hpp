@@ -196,6 +196,21 @@ class Brt {
   /// relative against the gravity closed form; flown forward it lands within 0.1 mm of the centre
   /// for gamma in 20..70 deg. Allocation-free. status != InTube means "not in tube".
   RequiredSpeed required_speed(double r, double z, double gamma) const;
+  /// required_speed() without the opening-edge speeds (speed_min and speed_max are left 0): the
+  /// same status, speed, flight_time and landing velocity, bit for bit (tests), with a third of
+  /// the node inversions. The matcher's per-entry test.
+  RequiredSpeed required_speed_core(double r, double z, double gamma) const;
+  /// A lower bound on required_speed(-d, z, gamma).speed over a patch: every d in [d_lo, d_hi]
+  /// and every z whose index cell is iz (z in [z_min + iz z_step, z_min + (iz+1) z_step], the
+  /// cell required_speed interpolates in), for this exact gamma, whenever that query is InTube.
+  /// +inf when no query of the patch can be InTube through the interpolation. From the node
+  /// speeds at the patch's distance ends (each node's speed is increasing in d) and the signs of
+  /// the interpolation weights; a test checks it against dense sampling of required_speed.
+  double speed_lower_bound(double d_lo, double d_hi, int iz, double gamma) const;
+  /// speed_lower_bound for the distance bins [k dd - 1e-9, (k + 1) dd + 1e-9], k = 0..nd-1, at
+  /// once (out[k]); about the cost of nd / 20 single calls.
+  void speed_lower_bounds(double dd, int nd, int iz, double gamma, double* out) const;
+  int index_nz() const { return nz_; }  ///< params().index.nz(), cached
 
   /// Bounds of the stored states: min and max of r, z, rd, zd.
   PlaneState lower() const { return lo_; }
@@ -221,6 +236,7 @@ class Brt {
     float d, t, lrd, lzd;  // landing distance, flight time, landing velocity; d = NaN: no landing
   };
   double node_speed(int iz, int ig, double dist, int* seg) const;
+  RequiredSpeed query(double r, double z, double gamma, bool edges) const;
 
   BrtParams params_;
   std::vector<BrtState> states_;
@@ -228,6 +244,12 @@ class Brt {
   std::vector<Node> index_;                 // nz * ngamma * nspeed
   std::vector<std::int32_t> runs_;          // per (z, gamma) node: first and last valid speed
   void index_runs();
+  // Per node: kBuckets equal slices of its run's landing distances, each with the last speed
+  // index whose distance lies at or below the slice's start (search start of the inversion).
+  static constexpr int kBuckets = 32;
+  std::vector<std::uint16_t> bucket_start_;  // nodes * kBuckets
+  std::vector<float> bucket_scale_;          // per node: kBuckets / (d(m1) - d(m0)), 0 if m1 == m0
+  int nz_ = 0, ng_ = 0, nv_ = 0;             // index grid sizes (cached)
   PlaneState lo_, hi_;
   double build_seconds_ = 0, states_seconds_ = 0;
   std::string key_;

@@ -167,6 +167,32 @@ std::shared_ptr<const MatchTable> prepare_match(const Hedgehog& hh, const RobotM
   return T;
 }
 
+std::shared_ptr<const MatchTable> prepare_match(const Hedgehog& hh, const RobotModel& model,
+                                                const MatcherParams& mp, const Brt* brt) {
+  auto base = prepare_match(hh, model, mp);
+  if (!brt) return base;
+  auto T = std::make_shared<MatchTable>(*base);
+  const HedgehogParams& P = hh.params();
+  T->lb_brt = brt;
+  T->lb_dd = 0.01;
+  T->lb_nd = 500;  // 0..5 m; farther distances get the exact look-up
+  T->lb_nz = brt->index_nz() - 1;
+  T->lb_ng = P.ngamma();
+  T->speed_lb.assign(static_cast<std::size_t>(T->lb_nz) * T->lb_ng * T->lb_nd, 0.0f);
+  std::vector<double> row(T->lb_nd);
+  for (int iz = 0; iz < T->lb_nz; ++iz)
+    for (int ig = 0; ig < T->lb_ng; ++ig) {
+      brt->speed_lower_bounds(T->lb_dd, T->lb_nd, iz, P.gamma_at(ig), row.data());
+      float* out = T->speed_lb.data() + (static_cast<std::size_t>(iz) * T->lb_ng + ig) * T->lb_nd;
+      for (int k = 0; k < T->lb_nd; ++k) {
+        float f = static_cast<float>(row[k]);
+        if (static_cast<double>(f) > row[k]) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+        out[k] = f;
+      }
+    }
+  return T;
+}
+
 ProposalResult match(const Hedgehog& hh, const RobotModel& model, const FlightModel& flight,
                      const Brt* brt, const MatcherParams& mp, const ThrowQuery& query,
                      const std::string& source) {
@@ -197,19 +223,40 @@ ProposalResult match(const Hedgehog& hh, const MatchTable& T, const RobotModel& 
       *guess = 0;
       return true;  // the flight model decides below
     }
-    RequiredSpeed rs = brt->required_speed(-d, dz, gamma);
+    RequiredSpeed rs = brt->required_speed_core(-d, dz, gamma);  // same status and speed
     if (!rs.in_tube()) return false;
     *guess = rs.speed;
     return rs.speed <= cap - mp.min_speed_margin;
   };
 
-  std::vector<Pending> pend;
+  // Reused across queries on this thread (no allocation once warm).
+  thread_local std::vector<Pending> pend;
+  pend.clear();
   int n_geom = 0, n_speed = 0, n_limit = 0, n_palm = 0, n_refine = 0, n_j7 = 0;
+  const double q1_min = model.limits.q_min[0], q1_max = model.limits.q_max[0];
+  // Speed lower bounds (MatchTable::speed_lb), only with the BRT they were made from.
+  const bool use_lb = brt && T.lb_brt == brt && !T.speed_lb.empty();
+  const double lb_zmin = brt ? brt->params().index.z_min : 0, lb_zstep = brt ? brt->params().index.z_step : 1;
+  const double lb_inv_dd = 1.0 / T.lb_dd;
+  // Bound of the entry's BRT patch; -inf (no rejection) where the bounds do not apply.
+  auto speed_bound = [&](double d, double dz, int ig) -> double {
+    const double fz = (dz - lb_zmin) / lb_zstep;  // as Brt::required_speed computes it
+    if (!(fz >= 0 && fz <= T.lb_nz)) return -std::numeric_limits<double>::infinity();
+    const int kd = static_cast<int>(d * lb_inv_dd);
+    if (kd < 0 || kd >= T.lb_nd) return -std::numeric_limits<double>::infinity();
+    // The z cell required_speed uses; both neighbours near a cell boundary (rounding).
+    const int iz0 = std::clamp(static_cast<int>(fz - 1e-7), 0, T.lb_nz - 1);
+    const int iz1 = std::clamp(static_cast<int>(fz + 1e-7), 0, T.lb_nz - 1);
+    const float* b = T.speed_lb.data() + static_cast<std::size_t>(ig) * T.lb_nd + kd;
+    const std::size_t stride = static_cast<std::size_t>(T.lb_ng) * T.lb_nd;
+    return std::min(b[iz0 * stride], b[iz1 * stride]);
+  };
   for (int iz = 0; iz < P.nz(); ++iz)
-    for (int ip = 0; ip < nphi; ++ip)
+    for (int ip = 0; ip < nphi; ++ip) {
+      const double phi = P.phi_at(ip), sphi = std::sin(phi), cphi = std::cos(phi);
       for (int ig = 0; ig < ng; ++ig) {
         const int c = hh.cell_index(iz, ip, ig);
-        const double phi = P.phi_at(ip), gamma = P.gamma_at(ig);
+        const double gamma = P.gamma_at(ig);
         auto entries = hh.cell(c);
         for (int k = 0; k < static_cast<int>(entries.size()); ++k) {
           const HedgehogEntry& e = entries[k];
@@ -218,24 +265,30 @@ ProposalResult match(const Hedgehog& hh, const MatchTable& T, const RobotModel& 
           pd.cell = c, pd.entry = k;
           double w_az_off = 0;  // azimuth of w = E_xy + d e_v relative to theta
           if (!mobile) {
-            double disc = rhoB * rhoB - rho * rho * std::sin(phi) * std::sin(phi);
+            double disc = rhoB * rhoB - rho * rho * sphi * sphi;
             if (disc < 0) { ++n_geom; continue; }
-            pd.d = -rho * std::cos(phi) + std::sqrt(disc);
+            pd.d = -rho * cphi + std::sqrt(disc);
             if (!(pd.d > 1e-3)) { ++n_geom; continue; }
             // Cheap query-independent and joint 1 rejections before the BRT look-up (the
             // candidates are the same as checking them after; only the tallies' order differs).
             const std::size_t gi = T.offset[c] + k;
             if (T.status[gi] == 1) { ++n_palm; continue; }
             if (T.status[gi] == 2) { ++n_j7; continue; }
-            const double wo = std::atan2(pd.d * std::sin(phi), rho + pd.d * std::cos(phi));
-            const double q1 = hh.q(e)[0] + j1sign * wrap_pi(azB - e.azimuth - wo);
-            if (!(q1 >= model.limits.q_min[0] && q1 <= model.limits.q_max[0]) &&
-                !(q1 + 2 * M_PI >= model.limits.q_min[0] && q1 + 2 * M_PI <= model.limits.q_max[0]) &&
-                !(q1 - 2 * M_PI >= model.limits.q_min[0] && q1 - 2 * M_PI <= model.limits.q_max[0])) {
+            // q[0] of the table is the hedgehog's (the last-joint turn leaves joint 1 alone).
+            const double wo = std::atan2(pd.d * sphi, rho + pd.d * cphi);
+            const double alpha = wrap_pi(azB - e.azimuth - wo);
+            const double q1 = T.q[gi * n] + j1sign * alpha;
+            if (!(q1 >= q1_min && q1 <= q1_max) && !(q1 + 2 * M_PI >= q1_min && q1 + 2 * M_PI <= q1_max) &&
+                !(q1 - 2 * M_PI >= q1_min && q1 - 2 * M_PI <= q1_max)) {
               ++n_limit;
               continue;
             }
+            if (use_lb && speed_bound(pd.d, dz, ig) > e.speed - mp.min_speed_margin) { ++n_speed; continue; }
             if (!required(pd.d, dz, gamma, e.speed, &pd.guess)) { ++n_speed; continue; }
+            pd.alpha = alpha;  // the same rotation the general path below computes
+            pd.margin = e.speed - pd.guess;
+            pend.push_back(pd);
+            continue;
           } else {
             // Free d: least base travel | |B| - |w(d)| | among BRT-feasible distances.
             double best = std::numeric_limits<double>::infinity();
@@ -267,11 +320,15 @@ ProposalResult match(const Hedgehog& hh, const MatchTable& T, const RobotModel& 
           pend.push_back(pd);
         }
       }
-  std::sort(pend.begin(), pend.end(),
-            [](const Pending& a, const Pending& b) {  // ties (capped speeds): cell, then entry
-              if (a.margin != b.margin) return a.margin > b.margin;
-              return a.cell != b.cell ? a.cell < b.cell : a.entry < b.entry;
-            });
+    }
+  // Best margins first; ties (capped speeds): cell, then entry. A strict total order, so sorting
+  // a prefix at a time visits the same sequence as sorting all of it.
+  auto better = [](const Pending& a, const Pending& b) {
+    if (a.margin != b.margin) return a.margin > b.margin;
+    return a.cell != b.cell ? a.cell < b.cell : a.entry < b.entry;
+  };
+  std::size_t sorted_to = std::min(pend.size(), static_cast<std::size_t>(4 * mp.max_candidates + 16));
+  std::partial_sort(pend.begin(), pend.begin() + sorted_to, pend.end(), better);
 
   Eigen::VectorXd q(n), qd(n);
   Eigen::Matrix<double, 3, Eigen::Dynamic> Jv(3, n);
@@ -280,8 +337,13 @@ ProposalResult match(const Hedgehog& hh, const MatchTable& T, const RobotModel& 
   else if (mobile && query.current.q.size() == model.total_dof())
     base_now << query.current.q[n], query.current.q[n + 1], 0.0;
 
-  for (const Pending& pd : pend) {
+  for (std::size_t pi = 0; pi < pend.size(); ++pi) {
     if (static_cast<int>(out.candidates.size()) >= mp.max_candidates) break;
+    if (pi == sorted_to) {  // the sorted prefix ran out: sort the rest
+      std::sort(pend.begin() + sorted_to, pend.end(), better);
+      sorted_to = pend.size();
+    }
+    const Pending& pd = pend[pi];
     const HedgehogEntry& e = hh.cell(pd.cell)[pd.entry];
     const std::size_t gi = T.offset[pd.cell] + pd.entry;
     // Gripper rule (palm, last-joint turn) was decided for the entry in prepare_match.

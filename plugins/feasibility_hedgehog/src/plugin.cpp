@@ -35,7 +35,8 @@ class HedgehogFeasibility : public FeasibilityChecker {
     flight_ = ctx.flight;
     brt_ = ctx.brt;
     hh_ = build_or_load_hedgehog(*robot_, hp, ctx.cache_dir, ctx.progress);
-    if (mp_.precompute) table_ = prepare_match(*hh_, *robot_, mp_);  // per-entry data, once
+    // per-entry data and the BRT speed bounds, once
+    if (mp_.precompute) table_ = prepare_match(*hh_, *robot_, mp_, brt_.get());
   }
   const Hedgehog& hedgehog() const { return *hh_; }
 

@@ -59,11 +59,23 @@ struct MatchTable {
   std::vector<double> q;              ///< dof per entry: configuration after the last-joint turn
   std::vector<double> tool;           ///< 3 per entry: tool position at that configuration
   std::vector<double> jv;             ///< 3 x dof per entry (column-major): velocity Jacobian there
+  /// Speed lower bounds (prepare_match with a BRT): for BRT index z cell iz, hedgehog pitch ig and
+  /// distance bin kd = floor(d / lb_dd), a speed <= Brt::required_speed(-d, z, gamma) wherever
+  /// that is InTube (Brt::speed_lower_bounds, rounded down to float). An entry whose bound
+  /// exceeds its speed minus the margin fails the exact test, so it is rejected without it; every
+  /// other entry gets the exact look-up. Empty: no bounds.
+  const Brt* lb_brt = nullptr;  ///< the BRT they were made from (match uses them only with it)
+  double lb_dd = 0.01;          ///< m
+  int lb_nd = 0, lb_nz = 0, lb_ng = 0;
+  std::vector<float> speed_lb;  ///< [(iz * lb_ng + ig) * lb_nd + kd]
 };
 
 /// Builds the table (one forward kinematics + Jacobian + zonotope support per entry).
 std::shared_ptr<const MatchTable> prepare_match(const Hedgehog& hh, const RobotModel& model,
                                                 const MatcherParams& params);
+/// The same plus the speed lower bounds from `brt` (null: none). The BRT must outlive the table.
+std::shared_ptr<const MatchTable> prepare_match(const Hedgehog& hh, const RobotModel& model,
+                                                const MatcherParams& params, const Brt* brt);
 
 /// Proposes candidates with a table from prepare_match (same hh, model and params).
 ProposalResult match(const Hedgehog& hh, const MatchTable& table, const RobotModel& model,

@@ -1,0 +1,144 @@
+// The matcher's fast path with a BRT against the exact path, by dense sampling with fixed seeds:
+//  - Brt::required_speed_core gives the same status, speed, flight time and landing velocity as
+//    Brt::required_speed, bit for bit;
+//  - Brt::speed_lower_bounds equals the single-patch Brt::speed_lower_bound, and is a lower bound
+//    of every InTube required_speed in its patch (the property the matcher's rejection rests on);
+//  - the table form with speed bounds (prepare_match with the BRT) returns the same candidates and
+//    the same reason as the table form without them, and the same candidates as the per-query
+//    form (match_direct, full required_speed, no bounds).
+// Failing inputs are printed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "brt_test_util.hpp"
+#include "throwkit/robot_model.hpp"
+#include "throwkit_hedgehog/hedgehog.hpp"
+#include "throwkit_hedgehog/matcher.hpp"
+
+namespace {
+using namespace throwkit;
+using namespace throwkit::hedgehog;
+
+const RobotModel& panda() {
+  static RobotModel m = load_robot_model(THROWKIT_SOURCE_DIR "/robots/panda/panda.urdf",
+                                         THROWKIT_SOURCE_DIR "/robots/panda/panda.limits.yaml");
+  return m;
+}
+
+const test::BuiltBrt& gravity_brt() { return test::built_brt("flight/gravity", "ball"); }
+
+bool same_bits(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
+
+TEST(BrtFastQuery, CoreEqualsFull) {
+  const Brt& brt = *gravity_brt().brt;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> R(-4.5, 0.2), Z(-1.6, 3.1), G(-0.6, 1.6);
+  int in_tube = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double r = R(rng), z = Z(rng), g = G(rng);
+    const RequiredSpeed a = brt.required_speed(r, z, g), b = brt.required_speed_core(r, z, g);
+    ASSERT_EQ(a.status, b.status) << "r=" << r << " z=" << z << " gamma=" << g;
+    ASSERT_TRUE(same_bits(a.speed, b.speed) && same_bits(a.flight_time, b.flight_time) &&
+                same_bits(a.landing_rd, b.landing_rd) && same_bits(a.landing_zd, b.landing_zd))
+        << "r=" << r << " z=" << z << " gamma=" << g << ": " << a.speed << " vs " << b.speed;
+    in_tube += a.in_tube();
+  }
+  std::printf("in tube: %d of 200000\n", in_tube);
+  EXPECT_GT(in_tube, 10000);
+}
+
+TEST(BrtFastQuery, SpeedLowerBoundHoldsOnDenseSamples) {
+  const Brt& brt = *gravity_brt().brt;
+  const BrtIndexGrid& g = brt.params().index;
+  const double dd = 0.01;
+  const int nd = 400;
+  std::vector<double> row(nd);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int checked = 0, tight = 0;
+  double worst_gap = 0;  // largest (speed - bound) / speed seen among bins with finite bounds
+  // Hedgehog pitches (20..70 deg by 5) and random ones; every z cell the matcher meets and more.
+  std::vector<double> gammas;
+  for (int k = 0; k <= 10; ++k) gammas.push_back((20.0 + 5 * k) * M_PI / 180);
+  for (int k = 0; k < 6; ++k) gammas.push_back(-0.5 + 2.0 * U(rng));
+  for (int iz = 20; iz < brt.index_nz() - 1; iz += 3)
+    for (double gamma : gammas) {
+      brt.speed_lower_bounds(dd, nd, iz, gamma, row.data());
+      for (int k = 0; k < nd; k += 7) {
+        const double single = brt.speed_lower_bound(k * dd - 1e-9, (k + 1) * dd + 1e-9, iz, gamma);
+        ASSERT_TRUE(same_bits(single, row[k])) << "iz=" << iz << " gamma=" << gamma << " bin " << k
+                                               << ": batch " << row[k] << " single " << single;
+      }
+      for (int k = 0; k < nd; ++k) {
+        for (int s = 0; s < 6; ++s) {
+          // corners and interior points of the patch
+          // (the matcher takes both cells' bounds within 1e-7 of a cell boundary, so the z
+          // corners stay 1e-6 inside the cell)
+          const double fd = s < 2 ? s : U(rng);
+          const double fz = s == 0 || s == 2 ? 1e-6 : (s == 1 || s == 3 ? 1 - 1e-6 : U(rng));
+          const double d = (k + fd) * dd;
+          const double z = g.z_min + (iz + fz) * g.z_step;
+          const RequiredSpeed rs = brt.required_speed(-d, z, gamma);
+          if (!rs.in_tube()) continue;
+          ++checked;
+          ASSERT_LE(row[k], rs.speed) << "bound above the required speed: d=" << d << " z=" << z
+                                      << " gamma=" << gamma << " iz=" << iz << " bin " << k;
+          worst_gap = std::max(worst_gap, (rs.speed - row[k]) / rs.speed);
+          tight += rs.speed - row[k] < 0.05 * rs.speed;
+        }
+      }
+    }
+  std::printf("checked %d in-tube samples; %d within 5%% of their bound; largest gap %.3f\n", checked,
+              tight, worst_gap);
+  EXPECT_GT(checked, 10000);
+  EXPECT_GT(tight, checked / 2);  // a bound of 0 everywhere would pass the inequality, not this
+}
+
+TEST(HedgehogMatchBrt, BoundsChangeNothing) {
+  const RobotModel& m = panda();
+  HedgehogParams P;
+  P.samples = 20000;
+  P.threads = 2;
+  auto hh = Hedgehog::build(m, P);
+  const auto& b = gravity_brt();
+  const FlightModel& flight = *b.fx->flight;
+  MatcherParams mp;
+  auto plain = prepare_match(*hh, m, mp);
+  auto bounded = prepare_match(*hh, m, mp, b.brt.get());
+  ASSERT_FALSE(bounded->speed_lb.empty());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> dist(0.3, 2.0), height(-0.5, 0.3), az(-M_PI, M_PI);
+  int total = 0, empty = 0;
+  for (int i = 0; i < 80; ++i) {
+    const double r = dist(rng), z = height(rng), th = az(rng);
+    ThrowQuery q;
+    q.box.center = Eigen::Vector3d(r * std::cos(th), r * std::sin(th), z);
+    q.current = JointState::zeros(m.total_dof());
+    SCOPED_TRACE("target r=" + std::to_string(r) + " z=" + std::to_string(z) + " az=" + std::to_string(th));
+    ProposalResult fast = match(*hh, *bounded, m, flight, b.brt.get(), mp, q, "t");
+    ProposalResult slow = match(*hh, *plain, m, flight, b.brt.get(), mp, q, "t");
+    ProposalResult direct = match_direct(*hh, m, flight, b.brt.get(), mp, q, "t");
+    EXPECT_EQ(fast.reason, slow.reason);
+    ASSERT_EQ(fast.candidates.size(), slow.candidates.size());
+    ASSERT_EQ(fast.candidates.size(), direct.candidates.size()) << fast.reason << " | " << direct.reason;
+    for (size_t k = 0; k < fast.candidates.size(); ++k) {
+      const ThrowCandidate &a = fast.candidates[k], &c = slow.candidates[k], &d = direct.candidates[k];
+      EXPECT_EQ(a.q, c.q) << "candidate " << k;
+      EXPECT_EQ(a.qd, c.qd) << "candidate " << k;
+      EXPECT_EQ(a.release_velocity, c.release_velocity) << "candidate " << k;
+      EXPECT_EQ(a.speed_margin, c.speed_margin) << "candidate " << k;
+      EXPECT_LT((a.q - d.q).cwiseAbs().maxCoeff(), 1e-9) << "candidate " << k;
+      EXPECT_LT((a.release_velocity - d.release_velocity).norm(), 1e-6) << "candidate " << k;
+    }
+    total += static_cast<int>(fast.candidates.size());
+    empty += fast.candidates.empty();
+  }
+  std::printf("candidates compared: %d, queries without candidates: %d of 80\n", total, empty);
+  EXPECT_GT(total, 0);
+  EXPECT_GT(empty, 0);  // the range reaches infeasible targets too (reasons compared)
+}
+
+}  // namespace
