@@ -361,8 +361,10 @@ class SequencePlanner {
     if (q.size() == 0) {
       const Eigen::Vector3d p = target.translation();
       if (converged == 0)
-        throw Infeasible{where(key) + ": " + what + " at (" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) +
-                         ") m is unreachable: IK did not converge from " + std::to_string(seeds.size()) +
+        throw Infeasible{where(key) + ": " + what + " is unreachable: the robot tool frame would have to be at (" +
+                         num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + ") m (" +
+                         num(p.head<2>().norm()) + " m from the base axis); IK did not converge from " +
+                         std::to_string(seeds.size()) +
                          " seeds (least position residual " + num(best_err, 4) + " m; the arm reaches ~0.855 m)"};
       throw Infeasible{where(key) + ": " + what + ": every IK solution (" + std::to_string(converged) +
                        ") collides; first: " + collision};
