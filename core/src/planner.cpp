@@ -174,22 +174,29 @@ ThrowQuery Planner::make_query(const Eigen::Vector3d& target, const Eigen::Vecto
 
 std::pair<double, double> Planner::reachable_distance_range(const ThrowQuery& query) const {
   const double az = std::atan2(query.box.center.y(), query.box.center.x());
-  double lo = -1, hi = -1;
-  for (double d = 0.2; d <= 3.0 + 1e-9; d += 0.05) {
+  // The grid 0.2, 0.25, ..., 3.0 m (accumulated as before, so the same values); the range is its
+  // first and its last reachable point: scan up to the first, then down to the last, instead of
+  // proposing at every point (the points between are not needed).
+  double grid[64];
+  int ng = 0;
+  for (double d = 0.2; d <= 3.0 + 1e-9 && ng < 64; d += 0.05) grid[ng++] = d;
+  auto reachable = [&](double d) {
     ThrowQuery q = query;
     q.box.center = Eigen::Vector3d(d * std::cos(az), d * std::sin(az), query.box.center.z());
-    bool any = false;
     for (const auto& f : setup_.feasibility) {
       if (!f->capabilities().proposes) continue;
-      if (!f->propose(q).candidates.empty()) any = true;
-      if (any) break;
+      if (!f->propose(q).candidates.empty()) return true;
     }
-    if (any) {
-      if (lo < 0) lo = d;
-      hi = d;
-    }
-  }
-  return {lo, hi};
+    return false;
+  };
+  int first = -1, last = -1;
+  for (int i = 0; i < ng && first < 0; ++i)
+    if (reachable(grid[i])) first = i;
+  if (first < 0) return {-1.0, -1.0};
+  for (int i = ng - 1; i > first && last < 0; --i)
+    if (reachable(grid[i])) last = i;
+  if (last < 0) last = first;
+  return {grid[first], grid[last]};
 }
 
 namespace {
