@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <functional>
 #include <numeric>
 #include <random>
@@ -184,6 +185,24 @@ double LearnedLaunchModel::predict(double p, double valve_ms, double h, double p
   features(x, f);
   double s = 0;
   for (int j = 0; j < F; ++j) s += beta_[j] * f[j];
+  return s;
+}
+
+PressureSolution LearnedLaunchModel::pressure_for(double speed, const LaunchConditions& c,
+                                                  double max_bar) const {
+  PressureSolution s = LaunchModel::pressure_for(speed, c, max_bar);
+  if (!s.in_range) return s;
+  // Relative slack so that a pressure at the edge of the log (bisection round-off) still counts.
+  const double lo = report_.pressure_min, hi = report_.pressure_max, tol = 1e-9 * std::max(1.0, hi);
+  if (s.pressure_bar >= lo - tol && s.pressure_bar <= hi + tol) return s;
+  std::ostringstream os;
+  os.precision(2);
+  os << std::fixed << "exit speed " << speed << " m/s needs " << s.pressure_bar
+     << " bar by the learned launch model, outside the pressures of its throw log [" << lo << ", " << hi
+     << "] bar (" << report_.object << "); the regression is not extrapolated: log throws at that pressure"
+     << " or use launch_model: physics";
+  s.in_range = false;
+  s.reason = os.str();
   return s;
 }
 

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -259,6 +260,9 @@ ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const Pneu
   RobotWorkspace ws(m);
   const Eigen::Isometry3d tool0 = forward_kinematics(m, ws, current.q.head(na));
   const Eigen::Vector3d cup0 = tool0.translation() + tool.length * tool0.linear().col(2);
+  const double rad0 = cup0.head<2>().norm();
+  const Eigen::Vector3d z0 = tool0.linear().col(2);
+  const double pitch0 = std::atan2(z0.z(), z0.head<2>().norm());
 
   // ---- pose grid, nearest cup positions first (evaluated lazily below)
   auto t0 = Clock::now();
@@ -268,7 +272,13 @@ ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const Pneu
       for (double g = opt.pitch_min; g <= opt.pitch_max + 1e-9; g += opt.pitch_step) {
         const Eigen::Vector3d cup(rad * std::cos(az), rad * std::sin(az), h);
         if (rad >= B.head<2>().norm()) continue;  // target behind the release point
-        poses.push_back({rad, h, g, 0, 0, 0, (cup - cup0).norm()});
+        // Order by the change of the arm's shape, not of the cup's position: every pose of the
+        // grid shares the turn to the target's azimuth, and measured in Cartesian distance a
+        // large turn made the cramped poses next to the base (smallest radius) the "nearest"
+        // ones, which then failed IK or collided with the arm's own links.
+        (void)cup;
+        const double key = std::hypot(rad - rad0, h - cup0.z()) + 0.05 * std::abs(g - pitch0);
+        poses.push_back({rad, h, g, 0, 0, 0, key});
       }
   std::stable_sort(poses.begin(), poses.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
   plan.timing_ms["poses"] = ms_since(t0);
@@ -383,25 +393,63 @@ ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const Pneu
     qt.head(na) = ik.q;
     req.target = {qt, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
     req.braking = false;
-    tt = Clock::now();
-    TrajectoryResult res = setup.trajectory->generate(req, limits);
-    t_traj += ms_since(tt);
-    if (!res.ok) {
-      reject("trajectory generation", res.reason);
-      continue;
+    // The generator is time-optimal in joint space only; the tool's Cartesian speed and the
+    // torques are the verifier's. A static pose has no deadline, so a motion that breaks either
+    // is generated again with slower joint limits (velocity x s, acceleration x s^2, jerk x s^3:
+    // a time scaling by 1/s), s from the violation's ratio, up to kSlowdowns times.
+    constexpr int kSlowdowns = 4;
+    KinematicLimits lim = limits;
+    Trajectory traj;
+    double t_arrive = 0;
+    std::optional<Violation> viol;
+    bool generated = false;
+    for (int slow = 0; slow <= kSlowdowns; ++slow) {
+      tt = Clock::now();
+      TrajectoryResult res = setup.trajectory->generate(req, lim);
+      t_traj += ms_since(tt);
+      if (!res.ok) {
+        reject("trajectory generation", res.reason);
+        break;
+      }
+      generated = true;
+      traj = std::move(res.trajectory);
+      t_arrive = traj.target_time();
+      const JointState end = traj.state_at(traj.duration());
+      const double hold = opt.settle_time + tool.delay_max + valve * 1e-3 + 0.05;
+      Trajectory tail(n);
+      for (int i = 0; i < n; ++i) tail.append(i, JerkSegment{0.0, hold, end.q[i], 0.0, 0.0, 0.0});
+      tail.set_times(0.0, hold);
+      traj.append_trajectory(tail);
+      traj.set_times(t_arrive, traj.duration());
+      tt = Clock::now();
+      viol = verify(traj, m, vopt);
+      t_verify += ms_since(tt);
+      if (!viol || slow == kSlowdowns) break;
+      double s = 0;
+      if (viol->quantity == "cartesian_speed") {
+        // The verifier names the first crossing, not the peak: scale by the peak tool speed
+        // (the tool frame origin, as the verifier measures it) on the motion's own grid.
+        double peak = 0;
+        Eigen::VectorXd qs(n), qds(n), qdds(n);
+        Eigen::Matrix<double, 6, Eigen::Dynamic> Js(6, na);
+        for (double t = 0; t <= t_arrive; t += 2e-3) {
+          traj.sample(t, qs, qds, qdds);
+          jacobian(m, ws, qs.head(na), Js);
+          Eigen::Vector3d v = Js.topRows<3>() * qds.head(na);
+          if (n == na + 2) v.head<2>() += qds.tail<2>();
+          peak = std::max(peak, v.norm());
+        }
+        s = peak > viol->limit ? 0.97 * viol->limit / peak : 0.97;
+      }
+      else if (viol->quantity == "torque")
+        s = 0.8;  // torque ~ inertia x acceleration (s^2) + gravity (unchanged)
+      if (!(s > 0 && s < 1)) break;  // a position/limit violation: slowing down does not help
+      s = std::min(s, 0.97);
+      lim.qd_max *= s;
+      lim.qdd_max *= s * s;
+      lim.qddd_max *= s * s * s;
     }
-    Trajectory traj = res.trajectory;
-    const double t_arrive = traj.target_time();
-    const JointState end = traj.state_at(traj.duration());
-    const double hold = opt.settle_time + tool.delay_max + valve * 1e-3 + 0.05;
-    Trajectory tail(n);
-    for (int i = 0; i < n; ++i) tail.append(i, JerkSegment{0.0, hold, end.q[i], 0.0, 0.0, 0.0});
-    tail.set_times(0.0, hold);
-    traj.append_trajectory(tail);
-    traj.set_times(t_arrive, traj.duration());
-    tt = Clock::now();
-    auto viol = verify(traj, m, vopt);
-    t_verify += ms_since(tt);
+    if (!generated) continue;
     if (viol) {
       reject("verifier", viol->message());
       continue;
@@ -451,8 +499,10 @@ ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const Pneu
     std::ostringstream os;
     os << "no static tool pose gives an in-range launch to (" << num(B.x()) << ", " << num(B.y()) << ", "
        << num(B.z()) << "): ";
-    if (pressure_fail) os << pressure_fail << " poses need a pressure outside [0, " << num(tool.max_pressure_bar, 1)
-                          << "] bar; the least is " << num(need_min, 2) << " bar (" << need_reason << ")";
+    if (pressure_fail)
+      os << pressure_fail << " poses need a pressure outside [0, " << num(tool.max_pressure_bar, 1) << "] bar"
+         << (launch.name() == "physics" ? "" : " or outside the " + launch.name() + " launch model's range")
+         << "; the least is " << num(need_min, 2) << " bar (" << need_reason << ")";
     if (shot_fail) os << (pressure_fail ? "; " : "") << shot_fail << " poses cannot reach it (first: " << shot_reason << ")";
     if (!pressure_fail && !shot_fail) os << "the pose grid is empty or the target is behind every pose";
     plan.reason = os.str();

@@ -170,6 +170,10 @@ struct MujocoWorld::Impl {
     ObjectState free_state;
     bool push = false;          ///< pneumatic: add `push_dv_nominal` * m_nominal impulse at release
     Eigen::Vector3d push_dv_nominal = Eigen::Vector3d::Zero();
+    /// Pneumatic: the object's pose in the tool body frame (on the suction cup, from the plan);
+    /// unset: object.grasp (the finger grasp at the tool frame).
+    bool hold_override = false;
+    Eigen::Isometry3d hold = Eigen::Isometry3d::Identity();
     TargetBox box;              ///< true box
     double t_max = 0;
     bool trace = false;
@@ -431,8 +435,9 @@ RunReport MujocoWorld::Impl::run(const Run& r, const SimPerturbation& p) const {
     obj_q = Eigen::Quaterniond::Identity();
     m->eq_active[weld] = 0;
   } else {
-    obj_p = tool_p + tool_q * object.grasp.translation();
-    obj_q = tool_q * Eigen::Quaterniond(object.grasp.rotation());
+    const Eigen::Isometry3d& hold = r.hold_override ? r.hold : object.grasp;
+    obj_p = tool_p + tool_q * hold.translation();
+    obj_q = tool_q * Eigen::Quaterniond(hold.rotation());
     mjtNum vel[6];
     mj_objectVelocity(m, d, mjOBJ_BODY, tool_body, vel, 0);  // [angular, linear] world frame
     const Eigen::Vector3d w(vel), v(vel + 3);
@@ -619,6 +624,27 @@ RunReport MujocoWorld::run_plan(const ThrowPlan& plan, const SimPerturbation& p,
       Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, w.robot.dof());
       jacobian(w.robot, ws, plan.release.q, J);
       r.push_dv_nominal -= J.topRows<3>() * plan.release.qd;
+    }
+    // The object sits on the suction cup, not at the tool frame: hold it where the plan releases
+    // it (plan.release.position) relative to the tool at release.q. Without this the world's
+    // object (grasp at the tool frame) started `tool.length` behind the cup and landed short.
+    const int na = w.robot.dof();
+    if (plan.release.q.size() >= na && plan.release.position.allFinite()) {
+      RobotWorkspace ws(w.robot);
+      const Eigen::Isometry3d T = forward_kinematics(w.robot, ws, plan.release.q.head(na));
+      Eigen::Vector3d p_arm = plan.release.position;  // world frame
+      if (w.robot.base.present && plan.release.q.size() == na + 2)
+        p_arm.head<2>() -= plan.release.q.tail<2>();  // arm base frame = world shifted by the base
+      const Eigen::Vector3d rel = T.inverse() * p_arm;
+      if (rel.norm() > 0.5)
+        throw Error("sim/mujoco: the pneumatic plan releases the object at (" + num(p_arm.x()) + ", " +
+                    num(p_arm.y()) + ", " + num(p_arm.z()) + "), " + num(rel.norm()) +
+                    " m from the tool frame at release.q; release.position must be the object's centre on "
+                    "the suction cup (plan_pneumatic sets it)");
+      r.hold_override = true;
+      r.hold.setIdentity();
+      r.hold.translation() = rel;
+      r.hold.linear() = w.object.grasp.linear();
     }
   } else if (c.kind != "finger_open") {
     throw Error("sim/mujoco: unknown release command kind '" + c.kind +

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -237,6 +239,44 @@ TEST(PneumaticLearned, RejectsTooFewRowsAndDistanceModelsForPlanning) {
   EXPECT_THROW(LearnedLaunchModel::fit(rows, fo), Error);
 }
 
+// The learned model is a polynomial fitted on the log's pressures (2..5 bar in the shipped log):
+// inverting it outside that range is refused (in_range = false, reason naming the range), while
+// the physics model (the log's truth) says what the pressure would be.
+TEST(PneumaticLearned, OutsideTheLogsPressureRangeIsRejectedNamingTheRange) {
+  const auto rows = read_throw_log(src("data/pneumatic/synthetic_throw_log.csv"));
+  const PneumaticTool t = repo_tool();
+  const PhysicsLaunchModel phys(t);
+  LearnedFitOptions fo;
+  fo.object = "pollen_filter";
+  const LearnedLaunchModel m = LearnedLaunchModel::fit(rows, fo, "synthetic log");
+  const FitReport& r = m.report();
+  // The range is the training rows' own: recompute it from the log independently of the split.
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& row : rows)
+    if (row.object == "pollen_filter") lo = std::min(lo, row.pressure_bar), hi = std::max(hi, row.pressure_bar);
+  EXPECT_GE(r.pressure_min, lo);
+  EXPECT_LE(r.pressure_max, hi);
+  EXPECT_LT(r.pressure_min, lo + 0.3);
+  EXPECT_GT(r.pressure_max, hi - 0.3);
+  const double mass = load_object_model(src("objects/pollen_filter.yaml")).mass;
+  const LaunchConditions c{0.07, 0.6, 20 * M_PI / 180, mass};
+  char range[64];
+  std::snprintf(range, sizeof range, "[%.2f, %.2f] bar", r.pressure_min, r.pressure_max);
+  for (double p : {0.5 * r.pressure_min, r.pressure_max + 1.5}) {
+    const double v = phys.exit_speed(p, c);
+    const PressureSolution s = m.pressure_for(v, c, t.max_pressure_bar);
+    EXPECT_FALSE(s.in_range) << "p " << p << " -> " << s.pressure_bar;
+    EXPECT_NE(s.reason.find(range), std::string::npos) << s.reason;
+    EXPECT_NE(s.reason.find("throw log"), std::string::npos) << s.reason;
+    std::printf("p %.2f bar (physics): %s\n", p, s.reason.c_str());
+    // The physics model inverts the same speed without complaint (inside 0..10 bar).
+    EXPECT_TRUE(phys.pressure_for(v, c, t.max_pressure_bar).in_range);
+  }
+  const double mid = 0.5 * (r.pressure_min + r.pressure_max);
+  const PressureSolution s = m.pressure_for(phys.exit_speed(mid, c), c, t.max_pressure_bar);
+  EXPECT_TRUE(s.in_range) << s.reason;
+}
+
 // -------------------------------------------------------------------------------------- IK
 TEST(PneumaticIk, ReachesRandomToolAxisPosesCheckedByForwardKinematics) {
   const RobotModel m = load_robot_model(src("robots/panda/panda.urdf"), src("robots/panda/panda.limits.yaml"));
@@ -374,6 +414,12 @@ TEST(PneumaticPlanLearned, LearnedModelPlansWithinTheLogsNoise) {
   EXPECT_NEAR(v_true, r.plan.release.velocity.norm(), 3 * 0.05) << "learned vs physics";
   EXPECT_GE(r.plan.command.pressure_bar, 0);
   EXPECT_LE(r.plan.command.pressure_bar, 10);
+  // ... and lies within the pressures of the log (the model is not extrapolated).
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& row : read_throw_log(log))
+    if (row.object == "dishwasher_filter") lo = std::min(lo, row.pressure_bar), hi = std::max(hi, row.pressure_bar);
+  EXPECT_GE(r.plan.command.pressure_bar, lo - 1e-6);
+  EXPECT_LE(r.plan.command.pressure_bar, hi + 1e-6);
 }
 
 TEST(PneumaticPlanLimits, TooWeakToolIsInfeasibleNamingThePressure) {

@@ -251,11 +251,22 @@ TEST(SimMujoco, PneumaticPushAddsTheExitVelocity) {
   plan.release.q = q;
   plan.release.qd = Eigen::VectorXd::Zero(7);
   plan.release.velocity = Eigen::Vector3d(2.0, 0.0, 1.5);
+  // The object sits on a cup 0.15 m along tool z (offset from the tool axis by 1 cm): the world
+  // holds it where the plan releases it, not at the world object's finger grasp.
+  RobotWorkspace ws(w.robot);
+  const Eigen::Isometry3d T = forward_kinematics(w.robot, ws, q);
+  plan.release.position = T * Eigen::Vector3d(0.01, 0.0, 0.15);
   SimPerturbation p;
   p.drag_scale = 0;
   RunReport r = w.world->run_plan(plan, p);
   ASSERT_TRUE(r.outcome.ok) << r.outcome.reason;
   EXPECT_LT((r.release_velocity - plan.release.velocity).norm(), 0.02) << v3(r.release_velocity);
+  EXPECT_LT((r.release_position - plan.release.position).norm(), 2e-3)
+      << v3(r.release_position) << " vs planned " << v3(plan.release.position);
+  // A release position nowhere near the tool is an inconsistent plan, not silently used.
+  ThrowPlan far = plan;
+  far.release.position = T * Eigen::Vector3d(0.0, 0.0, 1.0);
+  EXPECT_THROW(w.world->run_plan(far, p), Error);
   EXPECT_NEAR(r.release_time, 0.23, 1.5e-3);
   p.mass_scale = 1.25;  // same impulse, heavier object: exit speed / 1.25
   RunReport heavy = w.world->run_plan(plan, p);

@@ -189,6 +189,13 @@ class LearnedLaunchModel final : public LaunchModel {
   std::string name() const override { return "learned"; }
   /// Exit speed; throws when the model was fitted to distances.
   double exit_speed(double pressure_bar, const LaunchConditions& c) const override;
+  /// The base class's inverse, restricted to the pressures the model was fitted on: a pressure
+  /// outside [report().pressure_min, report().pressure_max] (the training rows' range) is
+  /// in_range = false with a reason naming that range and the pressure it would need — the
+  /// regression is not trusted to extrapolate (a polynomial fitted on 2..5 bar says little at 1
+  /// or 8 bar), so the planner tries other poses and valve times and otherwise reports the target
+  /// infeasible with that reason.
+  PressureSolution pressure_for(double speed, const LaunchConditions& c, double max_bar) const override;
   /// The model's output (exit speed or distance) for a log-like input.
   double predict(double pressure_bar, double valve_ms, double tool_height, double tool_pitch_deg,
                  double mass) const;
