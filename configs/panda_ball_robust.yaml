@@ -20,7 +20,12 @@ target_box:
 plugins:
   flight: {alias: flight/gravity}
   feasibility:
-    - {alias: feasibility/hedgehog}
+    - alias: feasibility/hedgehog
+      params:
+        # The gravity-following window rejects most candidates the time-optimal release accepts
+        # (the arc needs 9.81 m/s^2 of tool acceleration on top of the centripetal terms), so the
+        # matcher hands over more of them (default 16, best speed margin first).
+        max_candidates: 64
     - alias: feasibility/fcl
       params:
         # link1 and link3 sit either side of joint 2; their franka_ros capsules (fact sheet
@@ -31,3 +36,4 @@ plugins:
   effector: {alias: effector/finger}
 planner:
   robust: true
+  max_trajectories: 128   # one per candidate (default 64)
