@@ -19,6 +19,7 @@
 #include <mutex>
 #include <random>
 #include <sstream>
+#include <tuple>
 
 #include "throwkit/error.hpp"
 #include "throwkit/planner.hpp"
@@ -226,8 +227,37 @@ struct SequenceScene::Impl {
     return s;
   }
 
-  std::string check(const Eigen::VectorXd& q, bool tool, bool object, bool tc, bool oc) const {
-    for (const auto& b : boxes) {
+  // The tool in its holder and the object at its pick place, as obstacles until they are taken
+  // (axis-aligned boxes bounding them; index into `boxes`, -1 until set).
+  int resting_tool = -1, resting_object = -1;
+  const Setup* setup_ptr = nullptr;
+
+  int add_resting(const std::string& name, const ObjectModel& body, const Eigen::Isometry3d& tcp) {
+    const Eigen::Isometry3d T = tcp * body.grasp;
+    Environment e = setup_ptr->config.env;
+    e.mounting.type = MountingSurface::Type::Box;
+    e.mounting.box_center = T.translation();
+    e.mounting.box_size = T.linear().cwiseAbs() * body.size;
+    fcl_check::Params q;
+    q.check_flight = false;
+    q.check_self = false;
+    Box b;
+    b.name = name;
+    b.bare = std::make_unique<fcl_check::CollisionChecker>(robot, nullptr, e, q);
+    b.tool = std::make_unique<fcl_check::CollisionChecker>(robot, &tool_body, e, q);
+    b.object = std::make_unique<fcl_check::CollisionChecker>(robot, &object_on_cup, e, q);
+    boxes.push_back(std::move(b));
+    return static_cast<int>(boxes.size()) - 1;
+  }
+  bool skip(size_t i, bool tr, bool orr) const {
+    return (static_cast<int>(i) == resting_tool && !tr) || (static_cast<int>(i) == resting_object && !orr);
+  }
+
+  std::string check(const Eigen::VectorXd& q, bool tool, bool object, bool tc, bool oc, bool tr = false,
+                    bool orr = false) const {
+    for (size_t i = 0; i < boxes.size(); ++i) {
+      if (skip(i, tr, orr)) continue;
+      const auto& b = boxes[i];
       auto r = b.bare->check_configuration(q, false);
       if (!r.ok) return why(r, b.name);
       if (tool && !tc) {
@@ -242,7 +272,8 @@ struct SequenceScene::Impl {
     return "";
   }
 
-  std::string check_traj(const Trajectory& traj, bool tool, bool object, bool tc, bool oc, int* samples) const {
+  std::string check_traj(const Trajectory& traj, bool tool, bool object, bool tc, bool oc, bool tr, bool orr,
+                         int* samples) const {
     Trajectory t = traj;
     t.set_times(t.duration(), t.duration());  // held for the whole step
     int count = 0;
@@ -252,7 +283,9 @@ struct SequenceScene::Impl {
       return r.ok ? std::string() : why(r, name);
     };
     std::string s;
-    for (const auto& b : boxes) {
+    for (size_t i = 0; i < boxes.size(); ++i) {
+      if (skip(i, tr, orr)) continue;
+      const auto& b = boxes[i];
       if (!(s = run(*b.bare, b.name)).empty()) break;
       if (tool && !tc && !(s = run(*b.tool, b.name)).empty()) break;
       if (object && !oc && !(s = run(*b.object, b.name)).empty()) break;
@@ -273,14 +306,22 @@ const PneumaticEffector& pneumatic_of(const Setup& setup) {
 }  // namespace
 
 SequenceScene::SequenceScene(const Setup& setup, const SequencePoses& poses)
-    : impl_(new Impl(setup, poses, pneumatic_of(setup).tool())) {}
+    : impl_(new Impl(setup, poses, pneumatic_of(setup).tool())) {
+  impl_->setup_ptr = &setup;
+}
+void SequenceScene::set_resting(const Eigen::Isometry3d& tool_tcp, const Eigen::Isometry3d& object_tcp) {
+  if (impl_->resting_tool >= 0) throw Error("SequenceScene::set_resting: already set");
+  impl_->resting_tool = impl_->add_resting("the tool in its holder", impl_->tool_body, tool_tcp);
+  impl_->resting_object = impl_->add_resting("the object at its pick place", impl_->object_on_cup, object_tcp);
+}
 SequenceScene::~SequenceScene() { delete impl_; }
-std::string SequenceScene::check(const Eigen::VectorXd& q, bool tool, bool object, bool tc, bool oc) const {
-  return impl_->check(q, tool, object, tc, oc);
+std::string SequenceScene::check(const Eigen::VectorXd& q, bool tool, bool object, bool tc, bool oc, bool tr,
+                                 bool orr) const {
+  return impl_->check(q, tool, object, tc, oc, tr, orr);
 }
 std::string SequenceScene::check_trajectory(const Trajectory& traj, bool tool, bool object, bool tc, bool oc,
-                                            int* samples) const {
-  return impl_->check_traj(traj, tool, object, tc, oc, samples);
+                                            bool tr, bool orr, int* samples) const {
+  return impl_->check_traj(traj, tool, object, tc, oc, tr, orr, samples);
 }
 const ObjectModel& SequenceScene::tool_body() const { return impl_->tool_body; }
 const ObjectModel& SequenceScene::object_on_cup() const { return impl_->object_on_cup; }
@@ -290,6 +331,7 @@ namespace {
 
 struct Attach {
   bool tool = false, object = false, tool_contact = false, object_contact = false;
+  bool tool_resting = false, object_resting = false;  // still waiting in the holder / at the pick place
 };
 
 struct Infeasible {
@@ -346,7 +388,7 @@ class SequencePlanner {
       best_err = std::min(best_err, r.pos_err);
       if (!r.ok) continue;
       ++converged;
-      const std::string c = scene_.check(r.q, a.tool, a.object, a.tool_contact, a.object_contact);
+      const std::string c = scene_.check(r.q, a.tool, a.object, a.tool_contact, a.object_contact, a.tool_resting, a.object_resting);
       if (!c.empty()) {
         if (collision.empty()) collision = c;
         continue;
@@ -380,7 +422,7 @@ class SequencePlanner {
         if ((*p.q)[i] < m_.limits.q_min[i] || (*p.q)[i] > m_.limits.q_max[i])
           throw Error(where(p.key + ".q") + ": joint " + std::to_string(i + 1) + " = " + num((*p.q)[i], 4) +
                       " rad is outside [" + num(m_.limits.q_min[i], 4) + ", " + num(m_.limits.q_max[i], 4) + "]");
-      const std::string c = scene_.check(*p.q, a.tool, a.object, a.tool_contact, a.object_contact);
+      const std::string c = scene_.check(*p.q, a.tool, a.object, a.tool_contact, a.object_contact, a.tool_resting, a.object_resting);
       if (!c.empty()) throw Infeasible{where(p.key + ".q") + ": " + what + " collides: " + c};
       return *p.q;
     }
@@ -435,7 +477,7 @@ class SequencePlanner {
       }
       const auto t2 = Clock::now();
       int samples = 0;
-      const std::string c = scene_.check_trajectory(traj, a.tool, a.object, a.tool_contact, a.object_contact, &samples);
+      const std::string c = scene_.check_trajectory(traj, a.tool, a.object, a.tool_contact, a.object_contact, a.tool_resting, a.object_resting, &samples);
       timing_["fcl_timed"] += ms_since(t2);
       if (!c.empty()) {
         // Split the segment that collides: the straight joint-space midpoint was checked by OMPL.
@@ -478,7 +520,7 @@ class SequencePlanner {
       const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
       Eigen::VectorXd qq(n);
       for (int i = 0; i < n; ++i) qq[i] = v->values[i];
-      return scene_.check(qq, a.tool, a.object, a.tool_contact, a.object_contact).empty();
+      return scene_.check(qq, a.tool, a.object, a.tool_contact, a.object_contact, a.tool_resting, a.object_resting).empty();
     });
     ss.getSpaceInformation()->setStateValidityCheckingResolution(poses_.resolution);
     ob::ScopedState<> s0(space), s1(space);
@@ -529,6 +571,8 @@ class SequencePlanner {
     st.object_attached = a.object;
     st.tool_in_contact = a.tool_contact;
     st.object_in_contact = a.object_contact;
+    st.tool_resting = a.tool_resting;
+    st.object_resting = a.object_resting;
     std::vector<Eigen::VectorXd> wp;
     if (transfer) {
       wp = rrt(qa, qb, a, st, what);
@@ -538,7 +582,7 @@ class SequencePlanner {
       const int k = std::max(2, static_cast<int>(std::ceil((qb - qa).cwiseAbs().maxCoeff() / 0.005)));
       for (int i = 1; i < k; ++i) {
         const Eigen::VectorXd q = qa + (qb - qa) * (static_cast<double>(i) / k);
-        const std::string c = scene_.check(q, a.tool, a.object, a.tool_contact, a.object_contact);
+        const std::string c = scene_.check(q, a.tool, a.object, a.tool_contact, a.object_contact, a.tool_resting, a.object_resting);
         if (!c.empty()) throw Infeasible{what + ": the straight approach collides: " + c};
       }
     }
@@ -558,6 +602,8 @@ class SequencePlanner {
     st.object_attached = a.object;
     st.tool_in_contact = a.tool_contact;
     st.object_in_contact = a.object_contact;
+    st.tool_resting = a.tool_resting;
+    st.object_resting = a.object_resting;
     Trajectory traj(m_.dof());
     for (int i = 0; i < m_.dof(); ++i) traj.append(i, JerkSegment{0.0, T, q[i], 0.0, 0.0, 0.0});
     traj.set_times(T, T);
@@ -581,8 +627,16 @@ class SequencePlanner {
       const std::string c = scene_.check(q0, false, false);
       if (!c.empty()) throw Infeasible{where("start") + ": the start configuration collides: " + c};
     }
-    const Attach none{}, tool_only{true, false, false, false}, both{true, true, false, false};
-    const Attach tool_put{true, false, true, false}, obj_put{true, true, false, true};
+    // Attachment states of the steps (see the plan below). Before the tool and the object are
+    // known (IK), the resting boxes are not set yet and are ignored.
+    const Attach start_st{false, false, false, false, true, true};      // reach_tool
+    const Attach at_tool{false, false, false, false, false, true};      // approach_tool
+    const Attach tool_put{true, false, true, false, false, true};       // grasp_tool, retreat_tool
+    const Attach tool_only{true, false, false, false, false, true};     // reach_object
+    const Attach at_object{true, false, false, false, false, false};    // approach_object
+    const Attach obj_put{true, true, false, true, false, false};        // pick, lift
+    const Attach both{true, true, false, false, false, false};          // move_to_throw, launch
+    const Attach none{};
     // Tool grasp and pre-grasp (tool frame backed off along its -z).
     const Eigen::Isometry3d tool_tcp = poses_.tool.q ? fk(*poses_.tool.q) : poses_.tool.pose;
     const Eigen::VectorXd q_tool = resolve(poses_.tool, tool_tcp, q0, none, "tool grasp pose");
@@ -597,6 +651,12 @@ class SequencePlanner {
     SequencePose op = poses_.object;
     const Eigen::VectorXd q_obj = resolve(op, obj_tcp, q_tool_pre, obj_put, "object pick pose (cup on the object)");
     const Eigen::Isometry3d obj_pre_tcp = fk(q_obj) * Eigen::Translation3d(0, 0, -poses_.object_approach);
+    scene_.set_resting(fk(q_tool), fk(q_obj));
+    for (const auto& [q, a, what] : {std::tuple{q0, start_st, std::string("start (with the tool and the object waiting)")},
+                                     std::tuple{q_tool_pre, tool_only, std::string("tool pre-grasp pose")}}) {
+      const std::string c = scene_.check(q, a.tool, a.object, a.tool_contact, a.object_contact, a.tool_resting, a.object_resting);
+      if (!c.empty()) throw Infeasible{where(poses_.tool.key) + ": " + what + " collides: " + c};
+    }
     const Eigen::VectorXd q_obj_pre = ik(obj_pre_tcp, q_obj, both, poses_.object.key, "object lift pose (" + num(poses_.object_approach, 2) + " m back along the tool axis, object held)");
     // The throw: plan_pneumatic from the lift pose, at rest.
     Eigen::Vector3d target;
@@ -657,13 +717,13 @@ class SequencePlanner {
     const double hold = P.trajectory.duration() - P.trajectory.target_time();
 
     // The steps.
-    motion(res, "reach_tool", "reach_tool", q0, q_tool_pre, none, true, "reach_tool (start -> tool pre-grasp)");
-    motion(res, "approach_tool", "reach_tool", q_tool_pre, q_tool, none, false, "approach_tool (pre-grasp -> grasp)");
+    motion(res, "reach_tool", "reach_tool", q0, q_tool_pre, start_st, true, "reach_tool (start -> tool pre-grasp)");
+    motion(res, "approach_tool", "reach_tool", q_tool_pre, q_tool, at_tool, false, "approach_tool (pre-grasp -> grasp)");
     dwell(res, "grasp_tool", "grasp_tool", q_tool, poses_.grasp_time, tool_put);
     res.commands.push_back({"gripper_close", res.steps.back().t_start, "grasp_tool"});
     motion(res, "retreat_tool", "grasp_tool", q_tool, q_tool_pre, tool_put, false, "retreat_tool (tool out of its holder)");
     motion(res, "reach_object", "reach_object", q_tool_pre, q_obj_pre, tool_only, true, "reach_object (tool pre-grasp -> object pre-pick)");
-    motion(res, "approach_object", "reach_object", q_obj_pre, q_obj, tool_only, false, "approach_object (pre-pick -> cup on the object)");
+    motion(res, "approach_object", "reach_object", q_obj_pre, q_obj, at_object, false, "approach_object (pre-pick -> cup on the object)");
     dwell(res, "pick", "pick", q_obj, poses_.vacuum_time, obj_put);
     res.commands.push_back({"vacuum_on", res.steps.back().t_start, "pick"});
     motion(res, "lift", "pick", q_obj, q_obj_pre, obj_put, false, "lift (object off its support)");
@@ -728,6 +788,8 @@ nlohmann::json sequence_json(const SequenceResult& r, const RobotModel& robot, d
     st["object_attached"] = s.object_attached;
     st["tool_in_contact"] = s.tool_in_contact;
     st["object_in_contact"] = s.object_in_contact;
+    st["tool_resting"] = s.tool_resting;
+    st["object_resting"] = s.object_resting;
     json wp = json::array();
     for (const auto& q : s.waypoints) wp.push_back(arr(q));
     st["waypoints"] = wp;

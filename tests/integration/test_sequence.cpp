@@ -210,6 +210,7 @@ TEST(Sequence, IndependentDenseCollisionCheck) {
     std::string name;
     GeomPtr g;
     Eigen::Isometry3d T;
+    int resting = 0;  // 1: the tool in its holder, 2: the object at its pick place
   };
   std::vector<World> world;
   world.push_back({"table", std::make_shared<fcl::Boxd>(ms.box_size.x(), ms.box_size.y(), ms.box_size.z()),
@@ -218,6 +219,15 @@ TEST(Sequence, IndependentDenseCollisionCheck) {
     world.push_back({o.name, std::make_shared<fcl::Boxd>(o.size.x(), o.size.y(), o.size.z()),
                      Eigen::Isometry3d(Eigen::Translation3d(o.center))});
   RobotWorkspace ws(m);
+  // The tool and the object where they wait (oriented boxes at the grasp / pick configurations).
+  for (const auto& s : f.result.steps) {
+    const Eigen::Isometry3d tcp = forward_kinematics(m, ws, s.trajectory.state_at(0.0).q);
+    if (s.name == "grasp_tool")
+      world.push_back({"resting tool", parts[parts.size() - 2].g, tcp * scene.tool_body().grasp, 1});
+    if (s.name == "pick")
+      world.push_back({"resting object", parts.back().g, tcp * scene.object_on_cup().grasp, 2});
+  }
+  ASSERT_EQ(world.size(), 3 + f.poses.obstacles.size());
   auto poses_at = [&](const Eigen::VectorXd& q) {
     forward_kinematics(m, ws, q);
     std::vector<Eigen::Isometry3d> T;
@@ -265,6 +275,7 @@ TEST(Sequence, IndependentDenseCollisionCheck) {
         if (parts[i].body < 0 || !active(i) || in_contact(i)) continue;
         for (size_t w = 0; w < world.size(); ++w) {
           if (w == 0 && parts[i].body == 0) continue;
+          if ((world[w].resting == 1 && !s.tool_resting) || (world[w].resting == 2 && !s.object_resting)) continue;
           const double d = dist(parts[i].g.get(), P[i], world[w].g.get(), world[w].T);
           if (d < min_world) {
             min_world = d;
@@ -333,6 +344,9 @@ TEST(Sequence, ValveCommandsInOrder) {
   // Gripper closes at the tool, before the tool leaves its holder.
   EXPECT_GE(cmd("gripper_close").time, step("grasp_tool").t_start);
   EXPECT_LE(cmd("gripper_close").time, step("retreat_tool").t_start);
+  EXPECT_TRUE(step("reach_tool").tool_resting);
+  EXPECT_TRUE(step("reach_object").object_resting);
+  EXPECT_FALSE(step("move_to_throw").object_resting);
   EXPECT_FALSE(step("approach_tool").tool_attached);
   EXPECT_TRUE(step("retreat_tool").tool_attached);
   // Vacuum on at the object, before the lift; the object is held from then on.

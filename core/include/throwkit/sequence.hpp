@@ -7,7 +7,8 @@
 //
 // Every transfer is a collision-free joint path (OMPL RRTConnect + path simplification, seeded,
 // fixed time budget) against the FCL scene of the feasibility/fcl plugin (robot links, mounting
-// surface, extra obstacle boxes from the poses file, the grasped tool and the held object), then
+// surface, extra obstacle boxes from the poses file, the grasped tool and the held object, and the
+// tool in its holder / the object at its pick place as obstacles until they are taken), then
 // timed by the config's trajectory generator rest-to-rest through the path's waypoints, then
 // checked: the verifier (every limit, torque with the payload) and FCL along the timed trajectory.
 //
@@ -112,6 +113,8 @@ struct SequenceStep {
   /// The item just grasped or about to be released touches its support here: it is not checked
   /// against the world during this step (robot links and the other item are).
   bool tool_in_contact = false, object_in_contact = false;
+  /// The tool still waits in its holder / the object at its pick place: an obstacle in this step.
+  bool tool_resting = false, object_resting = false;
   double plan_seconds = 0;   ///< OMPL time (transfers)
   int raw_states = 0;        ///< RRTConnect path length before simplification
   int retimes = 0;           ///< splits / limit scalings after failed timed checks
@@ -149,11 +152,16 @@ class SequenceScene {
   SequenceScene(const SequenceScene&) = delete;
   SequenceScene& operator=(const SequenceScene&) = delete;
   /// "" when q is collision-free with the given attachments and contacts, else the reason.
+  /// tool_resting / object_resting: the tool in its holder / the object at its pick place are
+  /// obstacles (axis-aligned boxes bounding them, once set_resting() was called).
   std::string check(const Eigen::VectorXd& q, bool tool, bool object, bool tool_contact = false,
-                    bool object_contact = false) const;
+                    bool object_contact = false, bool tool_resting = false, bool object_resting = false) const;
   /// Same along a timed trajectory (the checker's own sampling bound); samples counted.
   std::string check_trajectory(const Trajectory& traj, bool tool, bool object, bool tool_contact,
-                               bool object_contact, int* samples = nullptr) const;
+                               bool object_contact, bool tool_resting, bool object_resting,
+                               int* samples = nullptr) const;
+  /// Places the resting tool and object: the robot tool frame poses at which it grasps them.
+  void set_resting(const Eigen::Isometry3d& tool_tcp, const Eigen::Isometry3d& object_tcp);
   /// The tool body and the held object as the robot's tool frame carries them (for tests).
   const ObjectModel& tool_body() const;
   const ObjectModel& object_on_cup() const;
