@@ -139,8 +139,10 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
   if (torque || cart) {
     const double t_end = opt.t_end >= 0 ? std::min(opt.t_end, traj.duration()) : traj.duration();
     const double c_end = opt.cartesian_until >= 0 ? std::min(opt.cartesian_until, t_end) : t_end;
-    // sample times: a dense grid plus every segment boundary of every DoF
-    std::vector<double> times;
+    // sample times: a dense grid plus every segment boundary of every DoF (buffer reused on this
+    // thread: no allocation once warm)
+    thread_local std::vector<double> times;
+    times.clear();
     if (!(opt.dt > 0)) throw Error("verify: VerifyOptions.dt must be > 0");
     for (double t = 0; t < t_end; t += opt.dt) times.push_back(t);
     times.push_back(t_end);
@@ -151,6 +153,19 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
     RobotWorkspace ws(model);
     Eigen::VectorXd q(n), qd(n), qdd(n), tau(na);
     Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, na);
+    // Cartesian pre-test: column i of J_v is z_i x (p_tool - p_i), no longer than reach[i], the
+    // chain length from joint i to the tool, so |v| <= sum_i reach[i] |qd_i| (+ |base velocity|).
+    // Where that sum is within the limit the sample cannot violate it and J is not formed; the
+    // outcome is the same as computing it (tests compare both).
+    Eigen::VectorXd reach = Eigen::VectorXd::Zero(na);
+    {
+      double s = model.tool_offset.translation().norm();
+      for (int i = na - 1; i >= 0; --i) {
+        reach[i] = s;
+        s += model.bodies[static_cast<size_t>(i)].parent_to_joint.translation().norm();
+      }
+    }
+    const double cart_skip = opt.cartesian_prefilter ? model.cartesian.max_speed + opt.tolerance : -1.0;
     for (double t : times) {
       if (e.v && t > e.v->time) break;
       traj.sample(t, q, qd, qdd);
@@ -165,6 +180,10 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
         }
       }
       if (cart && t <= c_end) {
+        double bound = 0;
+        for (int i = 0; i < na; ++i) bound += reach[i] * std::abs(qd[i]);
+        if (n == na + 2) bound += qd.tail<2>().norm();
+        if (bound * (1 + 1e-12) + 1e-12 <= cart_skip) continue;  // torque was checked above
         jacobian(model, ws, q.head(na), J);
         Eigen::Vector3d v = J.topRows<3>() * qd.head(na);
         if (n == na + 2) v.head<2>() += qd.tail<2>();  // base translation carries the arm

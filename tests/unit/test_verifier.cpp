@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <random>
 #include <vector>
 
 #include "throwkit/robot_model.hpp"
@@ -253,4 +255,39 @@ TEST(VerifierPanda, CartesianSpeedFirstCrossing) {
   EXPECT_LE(v->time, tc + opt.dt + 1e-9);
   EXPECT_NEAR(v->value, a0 * v->time * r, 1e-9);
   EXPECT_DOUBLE_EQ(v->limit, vmax);
+}
+
+// The Cartesian pre-test (VerifyOptions::cartesian_prefilter: no Jacobian where the chain-length
+// bound is within the limit) against the plain dense check, on random constant-jerk trajectories
+// around the ready pose (fixed seed); some cross the Cartesian limit, some other limits, some none.
+TEST(VerifierPanda, CartesianPrefilterSameOutcome) {
+  const RobotModel& m = panda();
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> J(-30.0, 30.0), A(-2.0, 2.0), D(0.05, 0.25);
+  int cart = 0, none = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Builder b(kReady, 0.6);
+    for (int i = 0; i < 7; ++i) {
+      std::vector<Piece> ps;
+      for (int k = 0; k < 3; ++k) ps.push_back({J(rng), D(rng)});
+      b.joint(i, {kReady[i], 0, A(rng)}, ps);
+    }
+    const Trajectory t = b.make();
+    VerifyOptions fast, plain;
+    fast.payload_mass = plain.payload_mass = 0.06;
+    plain.cartesian_prefilter = false;
+    const auto a = verify(t, m, fast), c = verify(t, m, plain);
+    ASSERT_EQ(a.has_value(), c.has_value()) << "trial " << trial;
+    if (!a) {
+      ++none;
+      continue;
+    }
+    EXPECT_EQ(a->quantity, c->quantity) << "trial " << trial;
+    EXPECT_EQ(a->dof, c->dof) << "trial " << trial;
+    EXPECT_EQ(a->time, c->time) << "trial " << trial;
+    EXPECT_EQ(a->value, c->value) << "trial " << trial;
+    cart += a->quantity == "cartesian_speed";
+  }
+  std::printf("cartesian_speed first: %d, no violation: %d of 300\n", cart, none);
+  EXPECT_GT(cart, 0);
 }

@@ -22,6 +22,9 @@ struct VerifyOptions {
   double payload_mass = 0;   ///< held object (kg), at the tool frame, for torques
   double t_end = -1;         ///< verify up to this time (-1: whole trajectory)
   double cartesian_until = -1;  ///< check Cartesian speed only up to this time (-1: whole)
+  /// Skip the Jacobian at samples where sum_i reach_i |qd_i| (chain length from joint i to the
+  /// tool) is within the Cartesian limit: same outcome, less work (false: the reference).
+  bool cartesian_prefilter = true;
 };
 
 struct Violation {

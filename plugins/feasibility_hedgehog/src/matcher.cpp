@@ -298,6 +298,7 @@ ProposalResult match(const Hedgehog& hh, const MatchTable& T, const RobotModel& 
               if (travel >= best || travel > mp.max_base_travel) continue;
               double g = 0;
               if (!brt && d != 0.05) continue;
+              if (use_lb && speed_bound(d, dz, ig) > e.speed - mp.min_speed_margin) continue;
               if (!required(d, dz, gamma, e.speed, &g)) continue;
               best = travel, pd.d = d, pd.guess = g;
             }
