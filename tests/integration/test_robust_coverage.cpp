@@ -11,11 +11,16 @@
 //     checking plugins (FCL along the whole trajectory).
 // It also requires the robust planner to be feasible for a large share of the range (the
 // non-robust planner's share on the same targets is printed next to it): a gravity-following
-// mode feasible only for a few targets would pass the per-plan checks vacuously.
+// mode feasible only for a few targets would pass the per-plan checks vacuously. For the
+// infeasible targets it prints how many candidates each stage rejected (plan.reason tallies).
+// THROWKIT_ROBUST_TARGETS=N runs N targets per object instead of 40 (e.g. 200 for the report).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <map>
 #include <random>
+#include <regex>
 
 #include "throwkit/config.hpp"
 #include "throwkit/planner.hpp"
@@ -28,6 +33,7 @@ const std::string kSrc = THROWKIT_SOURCE_DIR;
 
 struct Tally {
   int targets = 0, feasible = 0, covering = 0;
+  std::map<std::string, std::pair<int, int>> stages;  // stage -> (candidates, targets)
 };
 
 std::vector<Eigen::Vector3d> experiment_targets(int n, unsigned seed) {
@@ -62,7 +68,17 @@ Tally check_config(const std::string& cfg_name, const std::vector<Eigen::Vector3
     ++tally.targets;
     const ThrowQuery query = planner.make_query(target);
     ThrowPlan p = planner.plan(query);
-    if (!p.feasible) continue;
+    if (!p.feasible) {
+      static const std::regex re("(\\d+) rejected by ([^(]+) \\(first: ");
+      bool any = false;
+      for (std::sregex_iterator it(p.reason.begin(), p.reason.end(), re), end; it != end; ++it, any = true) {
+        auto& e = tally.stages[(*it)[2].str()];
+        e.first += std::stoi((*it)[1].str());
+        e.second += 1;
+      }
+      if (!any) tally.stages[p.reason.rfind("no throw candidate", 0) == 0 ? "no throw candidate (proposers)" : p.reason].second += 1;
+      continue;
+    }
     ++tally.feasible;
     SCOPED_TRACE(cfg_name + " target " + str(target));
     EXPECT_TRUE(p.release.gravity_following);
@@ -112,11 +128,14 @@ int feasible_count(const std::string& cfg_name, const std::vector<Eigen::Vector3
 }
 
 void run(const std::string& robust_cfg, const std::string& plain_cfg, unsigned seed) {
-  const auto targets = experiment_targets(40, seed);
+  const char* env = std::getenv("THROWKIT_ROBUST_TARGETS");
+  const auto targets = experiment_targets(env ? std::max(1, std::atoi(env)) : 40, seed);
   const Tally t = check_config(robust_cfg, targets);
   const int plain = feasible_count(plain_cfg, targets);
   std::printf("%s: %d of %d targets feasible, %d covering the configured window; %s: %d feasible\n",
               robust_cfg.c_str(), t.feasible, t.targets, t.covering, plain_cfg.c_str(), plain);
+  for (const auto& [stage, e] : t.stages)
+    std::printf("  infeasible: %-45s %5d candidates on %3d targets\n", stage.c_str(), e.first, e.second);
   EXPECT_EQ(t.covering, t.feasible);
   // the robust share stays near the non-robust one (measured 43 vs 42 of 60 seeded targets)
   EXPECT_GE(t.feasible, t.targets / 2);

@@ -31,6 +31,11 @@ struct PlannerOptions {
   /// arc (tool acceleration = gravity, as in Liu & Billard's "tube acceleration"), so a release
   /// anywhere in the effector's delay window leaves the object on the same flight; selection
   /// maximises the covered share of that window, then minimises the duration.
+  /// The release joint velocity is re-chosen in the null space of the 3 x n point Jacobian (same
+  /// tool velocity) so the window's joint accelerations, velocities and positions stay within
+  /// the limits; where the exact arc needs more acceleration than the joints give, the tool
+  /// deviates from it along the iso-landing direction (landing unchanged to first order), and
+  /// the window is measured by flying releases across it (release.window_begin/end).
   bool robust = false;
   double window_step = 0.002;    ///< sampling step when measuring the tolerated window (s)
   double landing_tolerance = 0.0;  ///< extra shrink of the box opening for the landing check (m)
