@@ -6,7 +6,8 @@
 // position error sigma 1 cm per horizontal axis, mass +-10 %, drag +-20 %; see sim_trials.hpp).
 // Infeasible targets are counted and reported on their own, never dropped. Pneumatic configs
 // (effector/pneumatic) draw targets at the config's default distance (0.85 m beyond reach) with
-// random azimuth and height.
+// random azimuth (full circle: the arm turns to face it) and height; D4.5 reports a maximum error of
+// 15 cm for them [D4.5 3.3]. --perturb selects a subset of the perturbations (their costs alone).
 //
 // Writes <out>/table1.json, <out>/table1.md and per config <stem>_scatter.svg (landing points over
 // the box outline, box frame) and <stem>_map.svg (success over distance x height).
@@ -45,7 +46,13 @@ struct Table1Args {
   std::uint64_t seed = 1;
   std::string out = "results/table1";
   bool json = false, nominal = false;
+  /// Perturbations applied (subset of delay, box, mass, drag); empty = all of them.
+  std::vector<std::string> perturb;
 };
+
+bool perturbs(const Table1Args& a, const std::string& what) {
+  return a.perturb.empty() || std::find(a.perturb.begin(), a.perturb.end(), what) != a.perturb.end();
+}
 
 // D4.5 Table 1 (real Panda, 3D-printed ball and cardboard box; success rate, landing error
 // mean +- std in cm) [D4.5 Table 1].
@@ -56,6 +63,11 @@ Reference reference_for(const std::string& object) {
   if (object == "ball") return {0.88, 7.60, 4.13};
   if (object == "cardboard_box") return {0.79, 12.48, 5.79};
   return {};
+}
+// D4.5 section 3.3: the pneumatic hand-tool threw the pollen and dishwasher filters 0.85 m beyond
+// the arm's working area "with a maximum error of 15 cm" (no success rate, no mean) [D4.5 3.3].
+double reference_max_cm(const std::string& object) {
+  return object == "pollen_filter" || object == "dishwasher_filter" ? 15.0 : NAN;
 }
 
 struct Throw {
@@ -164,6 +176,11 @@ ConfigResult run_config(const std::string& file, const Table1Args& a) {
       PerturbationModel model =
           PerturbationModel::for_plan(plan, setup->object.release_delay_min, setup->object.release_delay_max);
       model.enabled = !a.nominal;
+      // --perturb: the others off (the opening delay then stays at the plan's nominal one).
+      if (!perturbs(a, "delay")) model.delay_min = model.delay_max = plan.command.expected_delay;
+      if (!perturbs(a, "box")) model.box_sigma = 0;
+      if (!perturbs(a, "mass")) model.mass_rel = 0;
+      if (!perturbs(a, "drag")) model.drag_rel = 0;
       t.pert = model.sample(a.seed, i);
       t0 = Clock::now();
       SimOutcome o;
@@ -269,6 +286,7 @@ nlohmann::json to_json(const ConfigResult& r) {
                                {"max", num(r.err_max)}}},
           {"infeasible_reasons", reasons},
           {"reference_d45", {{"success_rate", num(ref.success)}, {"landing_error_mean_cm", num(ref.err_mean_cm)},
+                             {"landing_error_max_cm", num(reference_max_cm(r.object))},
                              {"landing_error_std_cm", num(ref.err_std_cm)}}},
           {"wall_s", r.wall_s},
           {"per_throw", throws}};
@@ -277,15 +295,25 @@ nlohmann::json to_json(const ConfigResult& r) {
 std::string markdown(const std::vector<ConfigResult>& rs, const Table1Args& a) {
   std::ostringstream md;
   md << "# Table 1 in simulation\n\n"
-     << "`throwkit bench table1 --throws " << a.throws << " --seed " << a.seed << (a.nominal ? " --nominal" : "")
-     << "`. Each throw: a seeded target (box " << "0.6-1.3 m from the arm base, 0.05-0.3 m below it, random "
-     << "azimuth; pneumatic: the config's distance), one plan, one simulated throw"
-     << (a.nominal ? " without perturbations" : " with seeded perturbations (opening delay uniform in the object's "
-                                                "window, box position sigma 1 cm, mass +-10 %, drag +-20 %)")
+     << "`throwkit bench table1 --throws " << a.throws << " --seed " << a.seed << (a.nominal ? " --nominal" : "");
+  if (!a.perturb.empty()) {
+    md << " --perturb ";
+    for (std::size_t k = 0; k < a.perturb.size(); ++k) md << (k ? "," : "") << a.perturb[k];
+  }
+  std::string pert;
+  if (perturbs(a, "delay")) pert += ", opening delay uniform in the object's window (pneumatic: the valve's)";
+  if (perturbs(a, "box")) pert += ", box position sigma 1 cm";
+  if (perturbs(a, "mass")) pert += ", mass +-10 %";
+  if (perturbs(a, "drag")) pert += ", drag +-20 %";
+  md << "`. Each throw: a seeded target (box " << "0.6-1.3 m from the arm base, 0.05-0.3 m below it, random "
+     << "azimuth; pneumatic: the config's distance, 0.85 m beyond the arm's reach, at a random azimuth over the "
+     << "full circle and a random height — the arm turns to face it), one plan, one simulated throw"
+     << (a.nominal ? std::string(" without perturbations") : " with seeded perturbations (" + pert.substr(2) + ")")
      << ". Success = at rest inside the box. Infeasible targets are not thrown and are listed separately; "
      << "\"in box / all\" counts them as misses. Landing error: horizontal distance of the crossing of the "
      << "opening plane from the true box centre, over every simulated throw. D4.5 columns: the real-robot "
-     << "Table 1 of the deliverable [D4.5 Table 1].\n\n"
+     << "Table 1 of the deliverable [D4.5 Table 1]; for the pneumatic filters D4.5 gives only a maximum error of "
+     << "15 cm [D4.5 3.3], shown as \"max 15\".\n\n"
      << "| config | object | release | targets | infeasible | thrown | in box / thrown | in box / all | "
         "landing error mean ± std (cm) | range (cm) | D4.5 success | D4.5 error (cm) |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -299,9 +327,18 @@ std::string markdown(const std::vector<ConfigResult>& rs, const Table1Args& a) {
        << fmt(100 * r.err_mean, 2) << " ± " << fmt(100 * r.err_std, 2) << " | " << fmt(100 * r.err_min, 2) << " – "
        << fmt(100 * r.err_max, 2) << " | " << (std::isfinite(ref.success) ? fmt(100 * ref.success, 0) + " %" : "—")
        << " | "
-       << (std::isfinite(ref.err_mean_cm) ? fmt(ref.err_mean_cm, 2) + " ± " + fmt(ref.err_std_cm, 2) : "—")
+       << (std::isfinite(ref.err_mean_cm) ? fmt(ref.err_mean_cm, 2) + " ± " + fmt(ref.err_std_cm, 2)
+                                          : std::isfinite(reference_max_cm(r.object))
+                                                ? "max " + fmt(reference_max_cm(r.object), 0)
+                                                : std::string("—"))
        << " |\n";
   }
+  bool any_pneumatic = false;
+  for (const auto& r : rs) any_pneumatic = any_pneumatic || r.pneumatic;
+  if (any_pneumatic && !a.nominal && perturbs(a, "mass"))
+    md << "\nPneumatic rows: the launch impulse is set by the pressure and the valve time, so the mass "
+          "perturbation (+-10 %) changes the exit speed by -+10 % and the range by about -+20 %: it is the "
+          "largest cost here (`--perturb mass` or `--perturb drag` etc. to see one alone, `--nominal` for none).\n";
   md << "\nUnstable simulations (thrown, not counted as landed): ";
   for (const auto& r : rs) md << r.stem << " " << r.unstable << "; ";
   md << "\n\n## Why targets were infeasible\n\n";
@@ -403,6 +440,9 @@ CommandRegistration reg_table1(81, [](CLI::App& app) {
   cmd->add_option("--seed", a->seed, "Seed of targets and perturbations")->capture_default_str();
   cmd->add_option("--out", a->out, "Results folder (table1.json, table1.md, SVG plots)")->capture_default_str();
   cmd->add_flag("--nominal", a->nominal, "No perturbations (every throw is the nominal one)");
+  cmd->add_option("--perturb", a->perturb, "Only these perturbations (delay, box, mass, drag; default: all)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"delay", "box", "mass", "drag"}));
   cmd->add_flag("--json", a->json, "Print the summary JSON (without per-throw records) and no progress bar");
   cmd->callback([a] {
     if (a->configs.empty()) throw Error("bench table1: --configs needs at least one config YAML");
@@ -415,6 +455,8 @@ CommandRegistration reg_table1(81, [](CLI::App& app) {
                           {"throws_per_config", a->throws},
                           {"seed", a->seed},
                           {"perturbations", !a->nominal},
+                          {"perturb", a->perturb.empty() ? std::vector<std::string>{"delay", "box", "mass", "drag"}
+                                                         : a->perturb},
                           {"configs", nlohmann::json::array()}};
     nlohmann::json summary = all;
     for (const auto& r : rs) {

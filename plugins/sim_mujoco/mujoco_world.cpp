@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 
 #include "throwkit/error.hpp"
@@ -131,6 +132,35 @@ struct DataDeleter {
 };
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+
+// MuJoCo's analytic box-box collider can return a phantom contact as deep as a whole box width
+// for boxes resting face to face (reported upstream as google-deepmind/mujoco issue #3476; seen
+// here with MuJoCo 2.2.2: a filter at rest on the target box's bottom got dist = -0.455 m and was
+// shot out of the box at 18 m/s). A real contact between two boxes cannot be deeper than the
+// thinner one's smallest half-extent (the solver keeps penetrations at millimetres), so deeper
+// box-box contacts are dropped. Installed once per process in the collision function table.
+mjfCollision g_box_box = nullptr;
+int box_box_without_phantoms(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2,
+                             mjtNum margin) {
+  const int n = g_box_box(m, d, con, g1, g2, margin);
+  const mjtNum* s1 = m->geom_size + 3 * g1;
+  const mjtNum* s2 = m->geom_size + 3 * g2;
+  const mjtNum limit = std::min({s1[0], s1[1], s1[2], s2[0], s2[1], s2[2]});
+  int k = 0;
+  for (int i = 0; i < n; ++i)
+    if (con[i].dist > -limit) {
+      if (k != i) con[k] = con[i];
+      ++k;
+    }
+  return k;
+}
+void install_box_box_filter() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    g_box_box = mjCOLLISIONFUNC[mjGEOM_BOX][mjGEOM_BOX];
+    if (g_box_box) mjCOLLISIONFUNC[mjGEOM_BOX][mjGEOM_BOX] = box_box_without_phantoms;
+  });
+}
 
 constexpr const char* kWallNames[5] = {"throwkit_box_xp", "throwkit_box_xm", "throwkit_box_yp",
                                        "throwkit_box_ym", "throwkit_box_bottom"};
@@ -592,6 +622,7 @@ RunReport MujocoWorld::Impl::run(const Run& r, const SimPerturbation& p) const {
 MujocoWorld::MujocoWorld(const RobotModel& robot, const ObjectModel& object,
                          const Environment& env, const MujocoParams& params)
     : impl_(std::make_unique<Impl>()) {
+  install_box_box_filter();
   impl_->robot = robot;
   impl_->object = object;
   impl_->env = env;
