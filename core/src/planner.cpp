@@ -299,7 +299,7 @@ TrajectoryResult gravity_following(const Setup& setup, const KinematicLimits& li
       return true;
     };
     Eigen::Matrix<double, 2, 3> Lv;
-    Eigen::Vector2d l0, l1;
+    Eigen::Vector2d l0 = Eigen::Vector2d::Zero(), l1 = Eigen::Vector2d::Zero();
     bool ok = landing(v_obj, l0);
     for (int k = 0; k < 3 && ok; ++k) {
       Eigen::Vector3d dv = v_obj;
