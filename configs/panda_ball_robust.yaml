@@ -1,7 +1,7 @@
 # Delay-robust variant of panda_ball.yaml: around the release the tool follows the object's own
 # free-flight arc (tool acceleration = gravity), so a finger opening anywhere in the object's delay
 # window (objects/*.yaml release_delay, D4.5: 40-140 ms) lands in the box; selection maximises the
-# covered share of that window.
+# covered share of that window, then the in-box margin over it.
 robot:
   urdf: ../robots/panda/panda.urdf
   limits: ../robots/panda/panda.limits.yaml
@@ -36,4 +36,8 @@ plugins:
   effector: {alias: effector/finger}
 planner:
   robust: true
+  # After the covered share of the window: the largest least in-box margin over the window's
+  # releases (landings nearest the centre; every candidate is tried). cost: duration takes the
+  # shortest instead and stops early.
+  cost: margin
   max_trajectories: 128   # one per candidate (default 64)

@@ -112,10 +112,12 @@ WindowResult tolerated_window(const Setup& setup, const Trajectory& traj, const 
   WindowResult w;
   RobotWorkspace ws(setup.robot);
   Eigen::Vector3d p, v;
+  double last_margin = -std::numeric_limits<double>::infinity();
   auto lands = [&](double t, Eigen::Vector3d* at) {
     if (t < 0 || t > traj.duration()) return false;
     release_state_at(setup, ws, traj, t, p, v);
     LandingCheck c = check_landing(*setup.flight, setup.object, box, p, v, tolerance);
+    last_margin = c.margin;
     if (at) *at = c.landing;
     return c.in_box;
   };
@@ -134,6 +136,7 @@ WindowResult tolerated_window(const Setup& setup, const Trajectory& traj, const 
     Eigen::Vector3d at;
     lands(t, &at);
     pts.push_back(at);
+    w.min_margin = pts.size() == 1 ? last_margin : std::min(w.min_margin, last_margin);
   }
   for (size_t i = 0; i < pts.size(); ++i)
     for (size_t j = i + 1; j < pts.size(); ++j) w.spread = std::max(w.spread, (pts[i] - pts[j]).norm());
@@ -649,12 +652,98 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
   VerifyOptions vopt = opt_.verify;
   vopt.check_cartesian = opt_.cartesian_limit && m.cartesian.max_speed > 0;
   vopt.payload_mass = setup_.object.mass;
+  // Full verification, then the checking plugins; rejections are tallied by stage.
+  auto verify_and_check = [&](const ThrowCandidate& c, const Trajectory& traj, double t_rel) -> bool {
+    auto tt = Clock::now();
+    auto viol = verify(traj, m, vopt);
+    t_verify += ms_since(tt);
+    if (viol) {
+      std::string stage = "verifier";
+      if (opt_.robust)  // which part of the robust motion breaks which limit
+        stage += " [" + viol->quantity + (viol->time < t_rel - w1 - 1e-9 ? " in the approach]"
+                                          : viol->time > t_rel + w2 + 1e-9 ? " in the braking]"
+                                                                           : " in the window]");
+      reasons.add(stage, viol->message());
+      return false;
+    }
+    tt = Clock::now();
+    bool checks_ok = true;
+    for (const auto& f : setup_.feasibility) {
+      if (!f->capabilities().checks) continue;
+      CheckResult cr = f->check(q, c, &traj);
+      if (!cr.ok) {
+        reasons.add(f->alias(), cr.reason);
+        checks_ok = false;
+        break;
+      }
+    }
+    t_check += ms_since(tt);
+    return checks_ok;
+  };
+  // Best-first by duration (not exhaustive, not robust): trajectories are generated in order of
+  // the duration lower bound and kept unverified in a queue by release time; the queue's shortest
+  // one is verified once no candidate left can beat it (its bound is not below it). The first that
+  // passes verification and the checks is the exhaustive planner's choice (least release time, the
+  // first in candidate order among equal times), and only candidates that could win are verified.
+  const bool lazy = !opt_.exhaustive && !opt_.robust && opt_.cost == PlannerOptions::Cost::ShortestDuration;
+  struct Generated {
+    double t_rel;
+    std::size_t pos, idx;
+    Trajectory traj;
+    LandingCheck lc;
+  };
+  auto later = [](const Generated& a, const Generated& b) {
+    return a.t_rel != b.t_rel ? a.t_rel > b.t_rel : a.pos > b.pos;
+  };
+  std::vector<Generated> queue;
+  for (std::size_t k = 0; lazy;) {
+    const bool more = k < order.size() && plan.trajectories < opt_.max_trajectories;
+    if (!queue.empty() && (!more || queue.front().t_rel <= order[k].bound)) {
+      std::pop_heap(queue.begin(), queue.end(), later);
+      Generated g = std::move(queue.back());
+      queue.pop_back();
+      if (!verify_and_check(cands[g.idx], g.traj, g.t_rel)) continue;
+      best = static_cast<int>(g.idx);
+      best_cost = g.t_rel;
+      best_traj = std::move(g.traj);
+      best_landing = g.lc;
+      break;
+    }
+    if (!more) break;
+    const auto& s = order[k++];
+    const ThrowCandidate& c = cands[s.idx];
+    TrajectoryRequest req;
+    req.start = current;
+    req.target = {c.q, c.qd, Eigen::VectorXd::Zero(n)};
+    req.braking = true;
+    auto tt = Clock::now();
+    TrajectoryResult res = setup_.trajectory->generate(req, limits_);
+    t_traj += ms_since(tt);
+    ++plan.trajectories;
+    if (!res.ok) {
+      reasons.add("trajectory generation", res.reason);
+      continue;
+    }
+    const double t_rel = res.trajectory.target_time();
+    Eigen::Vector3d p, v;
+    release_state_at(setup_, ws, res.trajectory, t_rel, p, v);
+    LandingCheck lc = check_landing(*setup_.flight, setup_.object, q.box, p, v, opt_.landing_tolerance);
+    if (!lc.in_box) {
+      reasons.add("landing check", "lands at (" + fmt(lc.landing.x()) + ", " + fmt(lc.landing.y()) +
+                                       "), margin " + fmt(lc.margin) + " m");
+      continue;
+    }
+    queue.push_back({t_rel, k - 1, s.idx, std::move(res.trajectory), lc});
+    std::push_heap(queue.begin(), queue.end(), later);
+  }
   for (const auto& s : order) {
+    if (lazy) break;
     if (!opt_.exhaustive) {
       if (opt_.cost == PlannerOptions::Cost::ShortestDuration && best >= 0 &&
           s.bound >= (opt_.robust ? best_cost + 1e3 : best_cost))
         break;  // robust: best_cost = t_rel - 1e3 * covered, so this fires once the window is covered
-      if (opt_.cost == PlannerOptions::Cost::LargestMargin && best >= 0) break;
+      // robust with cost: margin compares every candidate (the least margin over the window)
+      if (opt_.cost == PlannerOptions::Cost::LargestMargin && !opt_.robust && best >= 0) break;
       if (plan.trajectories >= opt_.max_trajectories) break;
     }
     const ThrowCandidate& c = cands[s.idx];
@@ -691,31 +780,7 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
       const double pre_cost = opt_.cost == PlannerOptions::Cost::ShortestDuration ? t_rel : -lc.margin;
       if (!(pre_cost < best_cost)) continue;
     }
-    tt = Clock::now();
-    auto viol = verify(traj, m, vopt);
-    t_verify += ms_since(tt);
-    if (viol) {
-      std::string stage = "verifier";
-      if (opt_.robust)  // which part of the robust motion breaks which limit
-        stage += " [" + viol->quantity + (viol->time < t_rel - w1 - 1e-9 ? " in the approach]"
-                                          : viol->time > t_rel + w2 + 1e-9 ? " in the braking]"
-                                                                           : " in the window]");
-      reasons.add(stage, viol->message());
-      continue;
-    }
-    tt = Clock::now();
-    bool checks_ok = true;
-    for (const auto& f : setup_.feasibility) {
-      if (!f->capabilities().checks) continue;
-      CheckResult cr = f->check(q, c, &traj);
-      if (!cr.ok) {
-        reasons.add(f->alias(), cr.reason);
-        checks_ok = false;
-        break;
-      }
-    }
-    t_check += ms_since(tt);
-    if (!checks_ok) continue;
+    if (!verify_and_check(c, traj, t_rel)) continue;
     double cost = opt_.cost == PlannerOptions::Cost::ShortestDuration ? t_rel : -lc.margin;
     WindowResult win;
     if (opt_.robust) {
@@ -724,7 +789,9 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
                              opt_.landing_tolerance);
       const double need = std::max(w1 + w2, 1e-9);
       const double covered = (std::min(win.end, t_rel + w2) - std::max(win.begin, t_rel - w1)) / need;
-      cost = -std::clamp(covered, 0.0, 1.0) * 1e3 + t_rel;
+      // tie-break: the duration, or (cost: margin) the least in-box margin over the window's releases
+      cost = -std::clamp(covered, 0.0, 1.0) * 1e3 +
+             (opt_.cost == PlannerOptions::Cost::LargestMargin ? -win.min_margin : t_rel);
     }
     if (cost < best_cost) {
       best_cost = cost;

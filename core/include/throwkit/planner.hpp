@@ -1,4 +1,5 @@
 #pragma once
+#include <limits>
 // Planner: box in, verified throw out (D4.5 section 2.4, Figure 6).
 //
 //   proposals (feasibility plugins that propose)
@@ -30,7 +31,9 @@ struct PlannerOptions {
   /// Delay-robust finger throws: around the release the tool follows the object's own free-flight
   /// arc (tool acceleration = gravity, as in Liu & Billard's "tube acceleration"), so a release
   /// anywhere in the effector's delay window leaves the object on the same flight; selection
-  /// maximises the covered share of that window, then minimises the duration.
+  /// maximises the covered share of that window, then minimises the duration (cost: duration) or
+  /// maximises the least in-box margin of the releases across the window (cost: margin; every
+  /// candidate is evaluated).
   /// The release joint velocity is re-chosen in the null space of the 3 x n point Jacobian (same
   /// tool velocity) so the window's joint accelerations, velocities and positions stay within
   /// the limits; where the exact arc needs more acceleration than the joints give, the tool
@@ -69,6 +72,8 @@ void release_state_at(const Setup& setup, RobotWorkspace& ws, const Trajectory& 
 /// [req_begin, req_end].
 struct WindowResult {
   double begin = 0, end = 0, spread = 0;
+  /// least in-box margin (m, negative: outside) of the releases sampled across the required window
+  double min_margin = -std::numeric_limits<double>::infinity();
   bool covers(double b, double e) const { return begin <= b + 1e-12 && end >= e - 1e-12; }
 };
 WindowResult tolerated_window(const Setup& setup, const Trajectory& traj, const TargetBox& box, double t_rel,
