@@ -680,6 +680,36 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
     t_check += ms_since(tt);
     return checks_ok;
   };
+  // The candidate's trajectory (the configured generator; robust: the gravity-following window)
+  // and its release state as the trajectory produces it, flown forward from the object's centre.
+  // False, with the reason tallied, when either fails.
+  auto generate_and_land = [&](const ThrowCandidate& c, TrajectoryResult& res, LandingCheck& lc) -> bool {
+    TrajectoryRequest req;
+    req.start = current;
+    req.target = {c.q, c.qd, Eigen::VectorXd::Zero(n)};
+    req.braking = true;
+    auto tt = Clock::now();
+    res = opt_.robust ? gravity_following(setup_, limits_, c, current, w1, w2, q.box.center.z())
+                      : setup_.trajectory->generate(req, limits_);
+    t_traj += ms_since(tt);
+    ++plan.trajectories;
+    if (!res.ok) {
+      // robust: the stage inside the gravity-following construction (text before the first ':')
+      std::string stage = "trajectory generation";
+      if (opt_.robust) stage += " [" + res.reason.substr(0, res.reason.find(':')) + "]";
+      reasons.add(stage, res.reason);
+      return false;
+    }
+    Eigen::Vector3d p, v;
+    release_state_at(setup_, ws, res.trajectory, res.trajectory.target_time(), p, v);
+    lc = check_landing(*setup_.flight, setup_.object, q.box, p, v, opt_.landing_tolerance);
+    if (!lc.in_box) {
+      reasons.add("landing check", "lands at (" + fmt(lc.landing.x()) + ", " + fmt(lc.landing.y()) +
+                                       "), margin " + fmt(lc.margin) + " m");
+      return false;
+    }
+    return true;
+  };
   // Best-first by duration (not exhaustive, not robust): trajectories are generated in order of
   // the duration lower bound and kept unverified in a queue by release time; the queue's shortest
   // one is verified once no candidate left can beat it (its bound is not below it). The first that
@@ -711,28 +741,10 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
     }
     if (!more) break;
     const auto& s = order[k++];
-    const ThrowCandidate& c = cands[s.idx];
-    TrajectoryRequest req;
-    req.start = current;
-    req.target = {c.q, c.qd, Eigen::VectorXd::Zero(n)};
-    req.braking = true;
-    auto tt = Clock::now();
-    TrajectoryResult res = setup_.trajectory->generate(req, limits_);
-    t_traj += ms_since(tt);
-    ++plan.trajectories;
-    if (!res.ok) {
-      reasons.add("trajectory generation", res.reason);
-      continue;
-    }
+    TrajectoryResult res;
+    LandingCheck lc;
+    if (!generate_and_land(cands[s.idx], res, lc)) continue;
     const double t_rel = res.trajectory.target_time();
-    Eigen::Vector3d p, v;
-    release_state_at(setup_, ws, res.trajectory, t_rel, p, v);
-    LandingCheck lc = check_landing(*setup_.flight, setup_.object, q.box, p, v, opt_.landing_tolerance);
-    if (!lc.in_box) {
-      reasons.add("landing check", "lands at (" + fmt(lc.landing.x()) + ", " + fmt(lc.landing.y()) +
-                                       "), margin " + fmt(lc.margin) + " m");
-      continue;
-    }
     queue.push_back({t_rel, k - 1, s.idx, std::move(res.trajectory), lc});
     std::push_heap(queue.begin(), queue.end(), later);
   }
@@ -747,33 +759,11 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
       if (plan.trajectories >= opt_.max_trajectories) break;
     }
     const ThrowCandidate& c = cands[s.idx];
-    TrajectoryRequest req;
-    req.start = current;
-    req.target = {c.q, c.qd, Eigen::VectorXd::Zero(n)};
-    req.braking = true;
-    auto tt = Clock::now();
-    TrajectoryResult res = opt_.robust ? gravity_following(setup_, limits_, c, current, w1, w2, q.box.center.z())
-                                       : setup_.trajectory->generate(req, limits_);
-    t_traj += ms_since(tt);
-    ++plan.trajectories;
-    if (!res.ok) {
-      // robust: the stage inside the gravity-following construction (text before the first ':')
-      std::string stage = "trajectory generation";
-      if (opt_.robust) stage += " [" + res.reason.substr(0, res.reason.find(':')) + "]";
-      reasons.add(stage, res.reason);
-      continue;
-    }
+    TrajectoryResult res;
+    LandingCheck lc;
+    if (!generate_and_land(c, res, lc)) continue;
     const Trajectory& traj = res.trajectory;
     const double t_rel = traj.target_time();
-    // Release state as the trajectory produces it, flown forward from the object's centre.
-    Eigen::Vector3d p, v;
-    release_state_at(setup_, ws, traj, t_rel, p, v);
-    LandingCheck lc = check_landing(*setup_.flight, setup_.object, q.box, p, v, opt_.landing_tolerance);
-    if (!lc.in_box) {
-      reasons.add("landing check", "lands at (" + fmt(lc.landing.x()) + ", " + fmt(lc.landing.y()) +
-                                       "), margin " + fmt(lc.margin) + " m");
-      continue;
-    }
     // A candidate that cannot beat the best verified one is not verified or checked: selection
     // keeps the first of equal costs, so the result is the exhaustive one (which does verify all).
     if (!opt_.exhaustive && !opt_.robust && best >= 0) {

@@ -5,6 +5,8 @@
 // the problem.
 #include <gtest/gtest.h>
 
+#include "cli_util.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -17,21 +19,9 @@ namespace {
 
 const std::string kSrc = THROWKIT_SOURCE_DIR;
 
-std::string run(const std::string& cmd, int& code) {
-  std::string out;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf;
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  code = p ? WEXITSTATUS(pclose(p)) : -1;
-  return out;
-}
+using throwkit::test::run;
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using throwkit::test::slurp;
 
 }  // namespace
 

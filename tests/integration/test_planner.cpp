@@ -3,6 +3,8 @@
 // best-first equals exhaustive, infeasible and malformed queries give reasons and errors.
 #include <gtest/gtest.h>
 
+#include "cli_util.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -56,14 +58,7 @@ std::vector<Eigen::Vector3d> experiment_targets(int n, unsigned seed) {
   return out;
 }
 
-std::string run(const std::string& cmd, int& code) {
-  std::string out;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf;
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  code = p ? WEXITSTATUS(pclose(p)) : -1;
-  return out;
-}
+using throwkit::test::run;
 }  // namespace
 
 TEST(Planner, EveryPlanAcrossTheExperimentRangeIsVerified) {

@@ -443,3 +443,33 @@ TEST(FclChecker, FlightIntoTheNearWallIsCaught) {
   const auto ro = ck.check_flight(over, box, 0.15, *flight);
   EXPECT_TRUE(ro.ok) << ro.reason;
 }
+
+// Robot and held object against the target box (walls and floor), closed-form placements: the
+// box is put so that its near wall's plane passes through the held ball's centre (distance 0 <
+// radius + clearance: a hit), or 3 m further along x (beyond the arm's reach: clear).
+TEST(FclChecker, TargetBoxWallThroughTheHeldObjectIsCaught) {
+  throwkit::Setup& s = panda();
+  fcl_check::Params p;
+  CollisionChecker ck(s.robot, &s.object, s.config.env, p);
+  RobotWorkspace ws(s.robot);
+  std::mt19937 rng(11);
+  const double depth = 0.15, L = s.config.env.box.size.x(), th = p.rim_thickness;
+  for (int it = 0; it < 20; ++it) {
+    const Eigen::VectorXd q = random_q(s.robot, rng);
+    forward_kinematics(s.robot, ws, q.head(s.robot.dof()));
+    const Eigen::Vector3d ball = ws.tool * s.object.grasp.translation();
+    Trajectory hold(s.robot.total_dof());
+    for (int i = 0; i < s.robot.total_dof(); ++i) hold.append(i, JerkSegment{0.0, 0.05, q[i], 0.0, 0.0, 0.0});
+    hold.set_times(0.05, 0.05);  // held throughout
+    TargetBox box = s.config.env.box;
+    box.yaw = 0;
+    // near wall centred on x = box.x - (L + th) / 2: through the ball's centre; ball 5 cm below the rim
+    box.center = ball + Eigen::Vector3d(0.5 * (L + th), 0.0, 0.05);
+    const auto hit = ck.check_trajectory_box(hold, box, depth);
+    EXPECT_FALSE(hit.ok) << "q = [" << vec(q) << "], ball " << ball.transpose();
+    EXPECT_NE(hit.reason.find("target box"), std::string::npos) << hit.reason;
+    box.center = ball + Eigen::Vector3d(3.0, 0.0, 0.05);
+    const auto far = ck.check_trajectory_box(hold, box, depth);
+    EXPECT_TRUE(far.ok) << "q = [" << vec(q) << "]: " << far.reason;
+  }
+}

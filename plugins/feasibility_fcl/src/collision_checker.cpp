@@ -106,6 +106,7 @@ Params Params::load(const YamlReader& r) {
   p.check_object = r.get_bool("check_object", p.check_object);
   p.check_self = r.get_bool("check_self", p.check_self);
   p.check_flight = r.get_bool("check_flight", p.check_flight);
+  p.check_target_box = r.get_bool("check_target_box", p.check_target_box);
   p.mounting_in_world = r.get_bool("mounting_in_world", p.mounting_in_world);
   p.rim_thickness = r.get_double_in("rim_thickness", p.rim_thickness, 1e-4, 0.2);
   p.rim_clearance = r.get_double_in("rim_clearance", p.rim_clearance, 0.0, 0.5);
@@ -502,6 +503,79 @@ Result CollisionChecker::check_trajectory(const Trajectory& traj) const {
   ok.samples = count;
   ok.step = dt;
   return ok;
+}
+
+Result CollisionChecker::check_trajectory_box(const Trajectory& traj, const TargetBox& box, double depth) const {
+  const RobotModel& m = impl_->model;
+  if (traj.dofs() != m.total_dof())
+    throw Error("feasibility/fcl: trajectory has " + std::to_string(traj.dofs()) + " DoFs; robot '" + m.name +
+                "' has " + std::to_string(m.total_dof()));
+  if (!(depth > 0)) throw Error("feasibility/fcl: target box depth must be > 0");
+  // Four walls and the floor, each inflated by the clearance (the surface check's rule).
+  const double L = box.size.x(), W = box.size.y(), th = impl_->p.rim_thickness, c = impl_->c;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(box.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d top = box.center;
+  struct Part {
+    const char* name;
+    Eigen::Vector3d centre, size;
+  };
+  const std::array<Part, 5> parts{{
+      {"wall", top + R * Eigen::Vector3d(0.5 * (L + th), 0, -0.5 * depth), {th, W + 2 * th, depth}},
+      {"wall", top + R * Eigen::Vector3d(-0.5 * (L + th), 0, -0.5 * depth), {th, W + 2 * th, depth}},
+      {"wall", top + R * Eigen::Vector3d(0, 0.5 * (W + th), -0.5 * depth), {L, th, depth}},
+      {"wall", top + R * Eigen::Vector3d(0, -0.5 * (W + th), -0.5 * depth), {L, th, depth}},
+      {"floor", top + R * Eigen::Vector3d(0, 0, -depth - 0.5 * th), {L + 2 * th, W + 2 * th, th}},
+  }};
+  std::array<std::shared_ptr<fcl::Boxd>, 5> geom;
+  std::array<fcl::Transform3d, 5> tf;
+  std::array<double, 5> rad{};
+  for (size_t k = 0; k < parts.size(); ++k) {
+    const Eigen::Vector3d sz = parts[k].size + Eigen::Vector3d::Constant(2 * c);
+    geom[k] = std::make_shared<fcl::Boxd>(sz.x(), sz.y(), sz.z());
+    tf[k] = fcl::Transform3d::Identity();
+    tf[k].linear() = R;
+    tf[k].translation() = parts[k].centre;
+    rad[k] = 0.5 * sz.norm();
+  }
+  const double dt = sampling_step(traj);
+  const double T_end = traj.duration(), t_rel = traj.target_time();
+  const int n = traj.dofs(), na = m.dof();
+  Eigen::VectorXd q(n), qd(n), qdd(n), q0(n);
+  traj.sample(0.0, q0, qd, qdd);
+  RobotWorkspace ws(m);
+  std::vector<Eigen::Isometry3d> T(impl_->prims.size());
+  const long steps = static_cast<long>(std::ceil(T_end / dt - 1e-9));
+  Result res;
+  int count = 0;
+  for (long s = 0; s <= steps; ++s) {
+    const double t = std::min(static_cast<double>(s) * dt, T_end);
+    traj.sample(t, q, qd, qdd);
+    Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+    if (m.base.present) shift.head<2>() = q.segment<2>(na) - q0.segment<2>(na);
+    impl_->pose_all(ws, q.head(na), shift, T);
+    ++count;
+    for (size_t i = 0; i < impl_->prims.size(); ++i) {
+      const auto& pr = impl_->prims[i];
+      if (static_cast<int>(i) == impl_->object_prim && !(t <= t_rel)) continue;  // released
+      for (size_t k = 0; k < parts.size(); ++k) {
+        if ((T[i].translation() - parts[k].centre).norm() > pr.bound_r + rad[k]) continue;
+        if (!collide(pr.geom.get(), to_fcl(T[i]), geom[k].get(), tf[k])) continue;
+        res.ok = false;
+        res.time = t;
+        res.link = pr.link;
+        res.obstacle = std::string("target box ") + parts[k].name;
+        res.reason = impl_->label(static_cast<int>(i)) + " comes within " + fmt(c) + " m of the target box's " +
+                     parts[k].name + " at t = " + fmt(t) + " s [trajectory sampled every " + fmt(1e3 * dt, 2) +
+                     " ms]";
+        res.samples = count;
+        res.step = dt;
+        return res;
+      }
+    }
+  }
+  res.samples = count;
+  res.step = dt;
+  return res;
 }
 
 Result CollisionChecker::check_flight(const ObjectState& release, const TargetBox& box,

@@ -10,6 +10,7 @@
 //   check_object: true       # the held object (until release) against surface, base and links
 //   check_self: true         # links against the robot's own base and each other
 //   check_flight: true       # the object's flight against the target box walls (needs flight)
+//   check_target_box: true   # robot links and held object vs the target box's walls and floor
 //   mounting_in_world: false # mobile base: the surface stays in the world as the base moves
 //   rim_thickness: 0.005     # m, target box wall thickness
 //   rim_clearance: 0.0       # m, extra distance the flying object keeps from the walls
@@ -76,6 +77,10 @@ class FclFeasibility : public FeasibilityChecker {
     if (traj) {
       const fcl_check::Result r = checker_->check_trajectory(*traj);
       if (!r.ok) return CheckResult::fail("feasibility/fcl: " + r.reason, r.time);
+      if (params_.check_target_box) {
+        const fcl_check::Result rb = checker_->check_trajectory_box(*traj, query.box, env_->box_depth);
+        if (!rb.ok) return CheckResult::fail("feasibility/fcl: " + rb.reason, rb.time);
+      }
       t_rel = traj->target_time();
       const JointState s = traj->state_at(t_rel);
       q_rel = s.q;

@@ -60,6 +60,7 @@ struct Params {
   bool check_object = true;     ///< include the held object until release
   bool check_self = true;       ///< robot vs its own base and links
   bool check_flight = true;     ///< object's flight vs the target box walls (needs a flight model)
+  bool check_target_box = true; ///< robot links and held object vs the target box (walls, floor) along the trajectory
   bool mounting_in_world = false;  ///< mobile base: surface fixed in the world, not on the base
   double rim_thickness = 0.005; ///< m, target box wall thickness
   double rim_clearance = 0.0;   ///< m, extra distance the flying object keeps from the walls
@@ -96,6 +97,10 @@ class CollisionChecker {
                              const Eigen::Vector2d& base_shift = Eigen::Vector2d::Zero()) const;
   /// The whole trajectory including braking; the object is held until target_time().
   Result check_trajectory(const Trajectory& traj) const;
+  /// The robot links (and the object while held) against the target box's walls and floor
+  /// (depth: wall height; walls rim_thickness thick) along the whole trajectory, sampled as
+  /// check_trajectory() samples it, with the mounting surface's clearance.
+  Result check_trajectory_box(const Trajectory& traj, const TargetBox& box, double depth) const;
   /// The object's flight from `release` against the walls of `box` (depth: wall height).
   Result check_flight(const ObjectState& release, const TargetBox& box, double depth,
                       const FlightModel& flight) const;
