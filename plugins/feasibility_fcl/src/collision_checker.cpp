@@ -454,7 +454,58 @@ double CollisionChecker::sampling_step(const Trajectory& traj) const {
   return std::min(impl_->p.max_step, bound);
 }
 
+namespace {
+// The target box as obstacles: four walls and the floor, each inflated by the clearance (the
+// surface check's rule), with bounding radii for the prefilter.
+struct BoxParts {
+  static constexpr int kParts = 5;
+  std::array<const char*, kParts> name{};
+  std::array<Eigen::Vector3d, kParts> centre;
+  std::array<std::shared_ptr<fcl::Boxd>, kParts> geom;
+  std::array<fcl::Transform3d, kParts> tf;
+  std::array<double, kParts> rad{};
+};
+
+BoxParts box_parts(const TargetBox& box, double depth, double th, double c) {
+  if (!(depth > 0)) throw Error("feasibility/fcl: target box depth must be > 0");
+  const double L = box.size.x(), W = box.size.y();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(box.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d top = box.center;
+  const std::array<std::pair<Eigen::Vector3d, Eigen::Vector3d>, BoxParts::kParts> cs{{
+      {top + R * Eigen::Vector3d(0.5 * (L + th), 0, -0.5 * depth), {th, W + 2 * th, depth}},
+      {top + R * Eigen::Vector3d(-0.5 * (L + th), 0, -0.5 * depth), {th, W + 2 * th, depth}},
+      {top + R * Eigen::Vector3d(0, 0.5 * (W + th), -0.5 * depth), {L, th, depth}},
+      {top + R * Eigen::Vector3d(0, -0.5 * (W + th), -0.5 * depth), {L, th, depth}},
+      {top + R * Eigen::Vector3d(0, 0, -depth - 0.5 * th), {L + 2 * th, W + 2 * th, th}},
+  }};
+  BoxParts b;
+  for (int k = 0; k < BoxParts::kParts; ++k) {
+    b.name[k] = k < 4 ? "wall" : "floor";
+    b.centre[k] = cs[k].first;
+    const Eigen::Vector3d sz = cs[k].second + Eigen::Vector3d::Constant(2 * c);
+    b.geom[k] = std::make_shared<fcl::Boxd>(sz.x(), sz.y(), sz.z());
+    b.tf[k] = fcl::Transform3d::Identity();
+    b.tf[k].linear() = R;
+    b.tf[k].translation() = cs[k].first;
+    b.rad[k] = 0.5 * sz.norm();
+  }
+  return b;
+}
+}  // namespace
+
 Result CollisionChecker::check_trajectory(const Trajectory& traj) const {
+  return sweep(traj, true, nullptr, 0.0);
+}
+
+Result CollisionChecker::check_trajectory(const Trajectory& traj, const TargetBox& box, double depth) const {
+  return sweep(traj, true, &box, depth);
+}
+
+Result CollisionChecker::check_trajectory_box(const Trajectory& traj, const TargetBox& box, double depth) const {
+  return sweep(traj, false, &box, depth);
+}
+
+Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetBox* box, double depth) const {
   const RobotModel& m = impl_->model;
   if (traj.dofs() != m.total_dof())
     throw Error("feasibility/fcl: trajectory has " + std::to_string(traj.dofs()) +
@@ -462,6 +513,7 @@ Result CollisionChecker::check_trajectory(const Trajectory& traj) const {
                 (m.base.present ? " (7 arm joints + base x, y)" : ""));
   if (!(traj.duration() >= 0) || !std::isfinite(traj.duration()))
     throw Error("feasibility/fcl: trajectory duration must be finite and >= 0");
+  const BoxParts parts = box ? box_parts(*box, depth, impl_->p.rim_thickness, impl_->c) : BoxParts{};
   const double dt = sampling_step(traj);
   const double T_end = traj.duration(), t_rel = traj.target_time();
   const int n = traj.dofs(), na = m.dof();
@@ -473,12 +525,39 @@ Result CollisionChecker::check_trajectory(const Trajectory& traj) const {
   const long steps = static_cast<long>(std::ceil(T_end / dt - 1e-9));
   int count = 0;
   bool release_done = !(t_rel > 0 && t_rel < T_end);  // exact release sample, if interior
+  // Robot links (and the object while held) against the box parts, at the poses in T.
+  auto box_hit = [&](double t, bool holding) -> Result {
+    Result r;
+    for (size_t i = 0; i < impl_->prims.size(); ++i) {
+      const auto& pr = impl_->prims[i];
+      if (static_cast<int>(i) == impl_->object_prim && !holding) continue;
+      for (int k = 0; k < BoxParts::kParts; ++k) {
+        if ((T[i].translation() - parts.centre[k]).norm() > pr.bound_r + parts.rad[k]) continue;
+        if (!collide(pr.geom.get(), to_fcl(T[i]), parts.geom[k].get(), parts.tf[k])) continue;
+        r.ok = false;
+        r.time = t;
+        r.link = pr.link;
+        r.obstacle = std::string("target box ") + parts.name[k];
+        r.reason = impl_->label(static_cast<int>(i)) + " comes within " + fmt(impl_->c) +
+                   " m of the target box's " + parts.name[k] + " at t = " + fmt(t) + " s";
+        return r;
+      }
+    }
+    return r;
+  };
   auto at = [&](double t) -> Result {
     traj.sample(t, q, qd, qdd);
     Eigen::Vector3d shift = Eigen::Vector3d::Zero();
     if (m.base.present) shift.head<2>() = q.segment<2>(na) - q0.segment<2>(na);
     ++count;
-    return impl_->check(q.head(na), obj && t <= t_rel, t, shift, ws, T);
+    const bool holding = obj && t <= t_rel;
+    if (scene) {
+      Result r = impl_->check(q.head(na), holding, t, shift, ws, T);  // poses T as well
+      if (!r.ok || !box) return r;
+    } else {
+      impl_->pose_all(ws, q.head(na), shift, T);
+    }
+    return box_hit(t, holding);
   };
   for (long k = 0; k <= steps; ++k) {
     const double t = std::min(static_cast<double>(k) * dt, T_end);
@@ -503,79 +582,6 @@ Result CollisionChecker::check_trajectory(const Trajectory& traj) const {
   ok.samples = count;
   ok.step = dt;
   return ok;
-}
-
-Result CollisionChecker::check_trajectory_box(const Trajectory& traj, const TargetBox& box, double depth) const {
-  const RobotModel& m = impl_->model;
-  if (traj.dofs() != m.total_dof())
-    throw Error("feasibility/fcl: trajectory has " + std::to_string(traj.dofs()) + " DoFs; robot '" + m.name +
-                "' has " + std::to_string(m.total_dof()));
-  if (!(depth > 0)) throw Error("feasibility/fcl: target box depth must be > 0");
-  // Four walls and the floor, each inflated by the clearance (the surface check's rule).
-  const double L = box.size.x(), W = box.size.y(), th = impl_->p.rim_thickness, c = impl_->c;
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(box.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d top = box.center;
-  struct Part {
-    const char* name;
-    Eigen::Vector3d centre, size;
-  };
-  const std::array<Part, 5> parts{{
-      {"wall", top + R * Eigen::Vector3d(0.5 * (L + th), 0, -0.5 * depth), {th, W + 2 * th, depth}},
-      {"wall", top + R * Eigen::Vector3d(-0.5 * (L + th), 0, -0.5 * depth), {th, W + 2 * th, depth}},
-      {"wall", top + R * Eigen::Vector3d(0, 0.5 * (W + th), -0.5 * depth), {L, th, depth}},
-      {"wall", top + R * Eigen::Vector3d(0, -0.5 * (W + th), -0.5 * depth), {L, th, depth}},
-      {"floor", top + R * Eigen::Vector3d(0, 0, -depth - 0.5 * th), {L + 2 * th, W + 2 * th, th}},
-  }};
-  std::array<std::shared_ptr<fcl::Boxd>, 5> geom;
-  std::array<fcl::Transform3d, 5> tf;
-  std::array<double, 5> rad{};
-  for (size_t k = 0; k < parts.size(); ++k) {
-    const Eigen::Vector3d sz = parts[k].size + Eigen::Vector3d::Constant(2 * c);
-    geom[k] = std::make_shared<fcl::Boxd>(sz.x(), sz.y(), sz.z());
-    tf[k] = fcl::Transform3d::Identity();
-    tf[k].linear() = R;
-    tf[k].translation() = parts[k].centre;
-    rad[k] = 0.5 * sz.norm();
-  }
-  const double dt = sampling_step(traj);
-  const double T_end = traj.duration(), t_rel = traj.target_time();
-  const int n = traj.dofs(), na = m.dof();
-  Eigen::VectorXd q(n), qd(n), qdd(n), q0(n);
-  traj.sample(0.0, q0, qd, qdd);
-  RobotWorkspace ws(m);
-  std::vector<Eigen::Isometry3d> T(impl_->prims.size());
-  const long steps = static_cast<long>(std::ceil(T_end / dt - 1e-9));
-  Result res;
-  int count = 0;
-  for (long s = 0; s <= steps; ++s) {
-    const double t = std::min(static_cast<double>(s) * dt, T_end);
-    traj.sample(t, q, qd, qdd);
-    Eigen::Vector3d shift = Eigen::Vector3d::Zero();
-    if (m.base.present) shift.head<2>() = q.segment<2>(na) - q0.segment<2>(na);
-    impl_->pose_all(ws, q.head(na), shift, T);
-    ++count;
-    for (size_t i = 0; i < impl_->prims.size(); ++i) {
-      const auto& pr = impl_->prims[i];
-      if (static_cast<int>(i) == impl_->object_prim && !(t <= t_rel)) continue;  // released
-      for (size_t k = 0; k < parts.size(); ++k) {
-        if ((T[i].translation() - parts[k].centre).norm() > pr.bound_r + rad[k]) continue;
-        if (!collide(pr.geom.get(), to_fcl(T[i]), geom[k].get(), tf[k])) continue;
-        res.ok = false;
-        res.time = t;
-        res.link = pr.link;
-        res.obstacle = std::string("target box ") + parts[k].name;
-        res.reason = impl_->label(static_cast<int>(i)) + " comes within " + fmt(c) + " m of the target box's " +
-                     parts[k].name + " at t = " + fmt(t) + " s [trajectory sampled every " + fmt(1e3 * dt, 2) +
-                     " ms]";
-        res.samples = count;
-        res.step = dt;
-        return res;
-      }
-    }
-  }
-  res.samples = count;
-  res.step = dt;
-  return res;
 }
 
 Result CollisionChecker::check_flight(const ObjectState& release, const TargetBox& box,

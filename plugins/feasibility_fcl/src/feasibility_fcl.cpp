@@ -75,12 +75,10 @@ class FclFeasibility : public FeasibilityChecker {
     Eigen::Vector2d shift = Eigen::Vector2d::Zero();
     double t_rel = 0;
     if (traj) {
-      const fcl_check::Result r = checker_->check_trajectory(*traj);
+      const fcl_check::Result r = params_.check_target_box
+                                      ? checker_->check_trajectory(*traj, query.box, env_->box_depth)
+                                      : checker_->check_trajectory(*traj);
       if (!r.ok) return CheckResult::fail("feasibility/fcl: " + r.reason, r.time);
-      if (params_.check_target_box) {
-        const fcl_check::Result rb = checker_->check_trajectory_box(*traj, query.box, env_->box_depth);
-        if (!rb.ok) return CheckResult::fail("feasibility/fcl: " + rb.reason, rb.time);
-      }
       t_rel = traj->target_time();
       const JointState s = traj->state_at(t_rel);
       q_rel = s.q;

@@ -97,6 +97,9 @@ class CollisionChecker {
                              const Eigen::Vector2d& base_shift = Eigen::Vector2d::Zero()) const;
   /// The whole trajectory including braking; the object is held until target_time().
   Result check_trajectory(const Trajectory& traj) const;
+  /// The same, and in the same pass (one forward kinematics per sample) the robot links and the
+  /// held object against the target box's walls and floor (see check_trajectory_box()).
+  Result check_trajectory(const Trajectory& traj, const TargetBox& box, double depth) const;
   /// The robot links (and the object while held) against the target box's walls and floor
   /// (depth: wall height; walls rim_thickness thick) along the whole trajectory, sampled as
   /// check_trajectory() samples it, with the mounting surface's clearance.
@@ -121,6 +124,8 @@ class CollisionChecker {
   std::string describe() const;
 
  private:
+  /// One sampled pass: mounting surface and self collisions when `scene`, the box when given.
+  Result sweep(const Trajectory& traj, bool scene, const TargetBox* box, double depth) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
