@@ -556,14 +556,8 @@ class SequencePlanner {
     return wp;
   }
 
-  void add_step(SequenceResult& res, SequenceStep st) {
-    st.t_start = res.steps.empty() ? 0.0 : res.steps.back().t_end;
-    st.t_end = st.t_start + st.trajectory.duration();
-    res.steps.push_back(std::move(st));
-  }
-
-  void motion(SequenceResult& res, const std::string& name, const std::string& phase, const Eigen::VectorXd& qa,
-              const Eigen::VectorXd& qb, const Attach& a, bool transfer, const std::string& what) {
+  // A step named `name` in `phase` with the attachment state `a`.
+  static SequenceStep new_step(const std::string& name, const std::string& phase, const Attach& a) {
     SequenceStep st;
     st.name = name;
     st.phase = phase;
@@ -573,6 +567,18 @@ class SequencePlanner {
     st.object_in_contact = a.object_contact;
     st.tool_resting = a.tool_resting;
     st.object_resting = a.object_resting;
+    return st;
+  }
+
+  void add_step(SequenceResult& res, SequenceStep st) {
+    st.t_start = res.steps.empty() ? 0.0 : res.steps.back().t_end;
+    st.t_end = st.t_start + st.trajectory.duration();
+    res.steps.push_back(std::move(st));
+  }
+
+  void motion(SequenceResult& res, const std::string& name, const std::string& phase, const Eigen::VectorXd& qa,
+              const Eigen::VectorXd& qb, const Attach& a, bool transfer, const std::string& what) {
+    SequenceStep st = new_step(name, phase, a);
     std::vector<Eigen::VectorXd> wp;
     if (transfer) {
       wp = rrt(qa, qb, a, st, what);
@@ -595,15 +601,7 @@ class SequencePlanner {
 
   void dwell(SequenceResult& res, const std::string& name, const std::string& phase, const Eigen::VectorXd& q,
              double T, const Attach& a) {
-    SequenceStep st;
-    st.name = name;
-    st.phase = phase;
-    st.tool_attached = a.tool;
-    st.object_attached = a.object;
-    st.tool_in_contact = a.tool_contact;
-    st.object_in_contact = a.object_contact;
-    st.tool_resting = a.tool_resting;
-    st.object_resting = a.object_resting;
+    SequenceStep st = new_step(name, phase, a);
     Trajectory traj(m_.dof());
     for (int i = 0; i < m_.dof(); ++i) traj.append(i, JerkSegment{0.0, T, q[i], 0.0, 0.0, 0.0});
     traj.set_times(T, T);

@@ -380,6 +380,31 @@ RequiredSpeed Brt::required_speed_core(double r, double z, double gamma) const {
 }
 
 namespace {
+// Interpolation weights in gamma of a node set (offset t in [0, 1] from node ig, t2 = t^2, t3 =
+// t^3): 4 nodes ig-1..ig+2 Catmull-Rom; 3 nodes quadratic Lagrange, starting at ig (`right`) or
+// at ig-1; 2 nodes linear.
+void gamma_weights(int count, bool right, double t1, double t2, double t3, double cw[4]) {
+  if (count == 4) {
+    cw[0] = 0.5 * (-t1 + 2 * t2 - t3);
+    cw[1] = 0.5 * (2 - 5 * t2 + 3 * t3);
+    cw[2] = 0.5 * (t1 + 4 * t2 - 3 * t3);
+    cw[3] = 0.5 * (-t2 + t3);
+  } else if (count == 3 && right) {
+    cw[0] = 0.5 * (t1 - 1) * (t1 - 2);
+    cw[1] = -t1 * (t1 - 2);
+    cw[2] = 0.5 * t1 * (t1 - 1);
+  } else if (count == 3) {
+    cw[0] = 0.5 * t1 * (t1 - 1);
+    cw[1] = 1 - t2;
+    cw[2] = 0.5 * t1 * (t1 + 1);
+  } else {
+    cw[0] = 1 - t1;
+    cw[1] = t1;
+  }
+}
+}  // namespace
+
+namespace {
 // Lower bound of the required speed from per-node bounds of w = 1/v^2 over a patch (see
 // Brt::speed_lower_bound): the node sets of the gamma interpolation, each usable only when all its
 // nodes reach the patch; weights >= 0 take the nodes' largest w, weights < 0 the smallest (the z
@@ -396,23 +421,7 @@ double bound_from_nodes(int ig, int ng, double wg, NodeW&& node_w) {
   auto try_set = [&](int first, int count) {
     if (first < 0 || first + count - 1 > ng - 1) return;
     double cw[4];
-    if (count == 4) {
-      cw[0] = 0.5 * (-t1 + 2 * t2 - t3);
-      cw[1] = 0.5 * (2 - 5 * t2 + 3 * t3);
-      cw[2] = 0.5 * (t1 + 4 * t2 - 3 * t3);
-      cw[3] = 0.5 * (-t2 + t3);
-    } else if (count == 3 && first == ig) {
-      cw[0] = 0.5 * (t1 - 1) * (t1 - 2);
-      cw[1] = -t1 * (t1 - 2);
-      cw[2] = 0.5 * t1 * (t1 - 1);
-    } else if (count == 3) {
-      cw[0] = 0.5 * t1 * (t1 - 1);
-      cw[1] = 1 - t2;
-      cw[2] = 0.5 * t1 * (t1 + 1);
-    } else {
-      cw[0] = 1 - t1;
-      cw[1] = t1;
-    }
+    gamma_weights(count, first == ig, t1, t2, t3, cw);
     double ub = 0;
     for (int b = 0; b < count; ++b) {
       const Wb w0 = node_w(0, first + b), w1 = node_w(1, first + b);
@@ -573,23 +582,7 @@ RequiredSpeed Brt::query(double r, double z, double gamma, bool edges) const {
     if (first < 0 || first + count - 1 > ng - 1) return false;
     const double t1 = wg, t2 = wg * wg, t3 = t2 * wg;
     double cw[4];
-    if (count == 4) {
-      cw[0] = 0.5 * (-t1 + 2 * t2 - t3);
-      cw[1] = 0.5 * (2 - 5 * t2 + 3 * t3);
-      cw[2] = 0.5 * (t1 + 4 * t2 - 3 * t3);
-      cw[3] = 0.5 * (-t2 + t3);
-    } else if (count == 3 && first == ig) {
-      cw[0] = 0.5 * (t1 - 1) * (t1 - 2);
-      cw[1] = -t1 * (t1 - 2);
-      cw[2] = 0.5 * t1 * (t1 - 1);
-    } else if (count == 3) {
-      cw[0] = 0.5 * t1 * (t1 - 1);
-      cw[1] = 1 - t2;
-      cw[2] = 0.5 * t1 * (t1 + 1);
-    } else {
-      cw[0] = 1 - t1;
-      cw[1] = t1;
-    }
+    gamma_weights(count, first == ig, t1, t2, t3, cw);
     nn = 0;
     for (int a = 0; a < 2; ++a)
       for (int b = 0; b < count; ++b) {

@@ -84,6 +84,71 @@ struct Pending {
   Eigen::Vector2d base_shift{0, 0};  // mobile: base translation in the query base frame
 };
 
+// Base pose (x, y, yaw) at the query: the query's base_pose, else the current state's base
+// coordinates (mobile robot), else the origin.
+Eigen::Vector3d current_base_pose(const RobotModel& model, const ThrowQuery& query) {
+  const int n = model.dof();
+  Eigen::Vector3d base_now(0, 0, 0);
+  if (query.base_pose) base_now = *query.base_pose;
+  else if (model.base.present && query.current.q.size() == model.total_dof())
+    base_now << query.current.q[n], query.current.q[n + 1], 0.0;
+  return base_now;
+}
+
+// The exact close of an accepted entry at configuration q (tool point E, cell direction u, velocity
+// Jacobian Jv, speed capacity cap): the release speed by shooting with the flight model so the
+// object crosses the opening's height at B, q_dot from the zonotope facet (within the joint
+// velocity limits), and the candidate appended to `out`. False if the solve or q_dot fails.
+bool close_candidate(const FlightModel& flight, const RobotModel& model, const MatcherParams& mp,
+                     const Eigen::Vector3d& B, const Pending& pd, const Eigen::VectorXd& q,
+                     const Eigen::Vector3d& E, const Eigen::Vector3d& u,
+                     const Eigen::Matrix<double, 3, Eigen::Dynamic>& Jv, double cap, double phi, double gamma,
+                     const Eigen::Vector3d& base_now, const std::string& source, Eigen::VectorXd& qd,
+                     std::vector<ThrowCandidate>& out) {
+  const int n = model.dof();
+  const bool mobile = model.base.present;
+  Eigen::Vector2d eh = (B.head<2>() - E.head<2>());
+  if (eh.norm() < 1e-9) return false;
+  eh.normalize();
+  Eigen::Vector3d landing = Eigen::Vector3d::Zero();
+  double s = solve_speed(flight, E, u, eh, B.z(), pd.d, pd.guess, cap - mp.min_speed_margin,
+                         mp.shoot_tolerance, &landing);
+  if (!(s > 0)) return false;
+  const Eigen::Vector3d v = s * u;
+  if (!realise(Jv, model.limits.qd_max, v, qd)) return false;
+  ThrowCandidate cand;
+  cand.q = Eigen::VectorXd::Zero(model.total_dof());
+  cand.qd = Eigen::VectorXd::Zero(model.total_dof());
+  cand.q.head(n) = q;
+  cand.qd.head(n) = qd;
+  if (mobile) {
+    const double yaw = base_now.z();
+    Eigen::Vector2d world_shift = Eigen::Rotation2Dd(yaw) * pd.base_shift;
+    Eigen::Vector3d pose(base_now.x() + world_shift.x(), base_now.y() + world_shift.y(), yaw);
+    cand.q[n] = pose.x(), cand.q[n + 1] = pose.y();
+    cand.base_pose = pose;
+  }
+  cand.phi = phi;
+  cand.gamma = gamma;
+  cand.release_position = E;
+  cand.release_velocity = v;
+  cand.predicted_landing = landing;
+  cand.speed_margin = cap - s;
+  cand.source = source;
+  out.push_back(std::move(cand));
+  return true;
+}
+
+std::string no_candidate_reason(const Eigen::Vector3d& B, const MatcherParams& mp, int n_geom, int n_speed,
+                                int n_limit, int n_palm, int n_j7, int n_refine) {
+  return "no hedgehog cell reaches the box at (" + std::to_string(B.x()) + ", " + std::to_string(B.y()) + ", " +
+         std::to_string(B.z()) + "): " + std::to_string(n_geom) + " out of geometric reach, " +
+         std::to_string(n_speed) + " too slow (need speed <= cell max - " + std::to_string(mp.min_speed_margin) +
+         " m/s), " + std::to_string(n_limit) + " outside joint 1 limits, " + std::to_string(n_palm) +
+         " velocity into the palm, " + std::to_string(n_j7) + " last joint limits, " + std::to_string(n_refine) +
+         " failed the exact flight solve";
+}
+
 }  // namespace
 
 MatcherParams read_matcher_params(const YamlReader& y) {
@@ -333,10 +398,7 @@ ProposalResult match(const Hedgehog& hh, const MatchTable& T, const RobotModel& 
 
   Eigen::VectorXd q(n), qd(n);
   Eigen::Matrix<double, 3, Eigen::Dynamic> Jv(3, n);
-  Eigen::Vector3d base_now(0, 0, 0);
-  if (query.base_pose) base_now = *query.base_pose;
-  else if (mobile && query.current.q.size() == model.total_dof())
-    base_now << query.current.q[n], query.current.q[n + 1], 0.0;
+  const Eigen::Vector3d base_now = current_base_pose(model, query);
 
   for (std::size_t pi = 0; pi < pend.size(); ++pi) {
     if (static_cast<int>(out.candidates.size()) >= mp.max_candidates) break;
@@ -366,45 +428,12 @@ ProposalResult match(const Hedgehog& hh, const MatchTable& T, const RobotModel& 
     const Eigen::Vector3d E = Rz * Eigen::Map<const Eigen::Vector3d>(T.tool.data() + gi * 3) +
                               Eigen::Vector3d(pd.base_shift.x(), pd.base_shift.y(), 0.0);
     const double cap = T.cap[gi];
-    Eigen::Vector2d eh = (B.head<2>() - E.head<2>());
-    if (eh.norm() < 1e-9) { ++n_refine; continue; }
-    eh.normalize();
-    Eigen::Vector3d landing = Eigen::Vector3d::Zero();
-    double s = solve_speed(flight, E, u, eh, B.z(), pd.d, pd.guess, cap - mp.min_speed_margin,
-                           mp.shoot_tolerance, &landing);
-    if (!(s > 0)) { ++n_refine; continue; }
-    const Eigen::Vector3d v = s * u;
-    if (!realise(Jv, model.limits.qd_max, v, qd)) { ++n_refine; continue; }
-    ThrowCandidate cand;
-    cand.q = Eigen::VectorXd::Zero(model.total_dof());
-    cand.qd = Eigen::VectorXd::Zero(model.total_dof());
-    cand.q.head(n) = q;
-    cand.qd.head(n) = qd;
-    if (mobile) {
-      const double yaw = base_now.z();
-      Eigen::Vector2d world_shift = Eigen::Rotation2Dd(yaw) * pd.base_shift;
-      Eigen::Vector3d pose(base_now.x() + world_shift.x(), base_now.y() + world_shift.y(), yaw);
-      cand.q[n] = pose.x(), cand.q[n + 1] = pose.y();
-      cand.base_pose = pose;
-    }
-    cand.phi = phi;
-    cand.gamma = gamma;
-    cand.release_position = E;
-    cand.release_velocity = v;
-    cand.predicted_landing = landing;
-    cand.speed_margin = cap - s;
-    cand.source = source;
-    out.candidates.push_back(std::move(cand));
+    if (!close_candidate(flight, model, mp, B, pd, q, E, u, Jv, cap, phi, gamma, base_now, source, qd,
+                         out.candidates))
+      ++n_refine;
   }
-  if (out.candidates.empty()) {
-    out.reason = "no hedgehog cell reaches the box at (" + std::to_string(B.x()) + ", " +
-                 std::to_string(B.y()) + ", " + std::to_string(B.z()) + "): " +
-                 std::to_string(n_geom) + " out of geometric reach, " + std::to_string(n_speed) +
-                 " too slow (need speed <= cell max - " + std::to_string(mp.min_speed_margin) +
-                 " m/s), " + std::to_string(n_limit) + " outside joint 1 limits, " +
-                 std::to_string(n_palm) + " velocity into the palm, " + std::to_string(n_j7) +
-                 " last joint limits, " + std::to_string(n_refine) + " failed the exact flight solve";
-  }
+  if (out.candidates.empty())
+    out.reason = no_candidate_reason(B, mp, n_geom, n_speed, n_limit, n_palm, n_j7, n_refine);
   return out;
 }
 
@@ -505,10 +534,7 @@ ProposalResult match_direct(const Hedgehog& hh, const RobotModel& model, const F
   const int last = n - 1;
   const bool last_free = std::find(hh.sampled_joints().begin(), hh.sampled_joints().end(), last) ==
                              hh.sampled_joints().end() && last != 0;
-  Eigen::Vector3d base_now(0, 0, 0);
-  if (query.base_pose) base_now = *query.base_pose;
-  else if (mobile && query.current.q.size() == model.total_dof())
-    base_now << query.current.q[n], query.current.q[n + 1], 0.0;
+  const Eigen::Vector3d base_now = current_base_pose(model, query);
 
   for (const Pending& pd : pend) {
     if (static_cast<int>(out.candidates.size()) >= mp.max_candidates) break;
@@ -552,45 +578,12 @@ ProposalResult match_direct(const Hedgehog& hh, const RobotModel& model, const F
                               Eigen::Vector3d(pd.base_shift.x(), pd.base_shift.y(), 0.0);
     const Eigen::Matrix<double, 3, Eigen::Dynamic> Jv = J.topRows<3>();
     const double cap = std::min(max_speed(Jv, model.limits.qd_max, u), qd_cap);
-    Eigen::Vector2d eh = (B.head<2>() - E.head<2>());
-    if (eh.norm() < 1e-9) { ++n_refine; continue; }
-    eh.normalize();
-    Eigen::Vector3d landing = Eigen::Vector3d::Zero();
-    double s = solve_speed(flight, E, u, eh, B.z(), pd.d, pd.guess, cap - mp.min_speed_margin,
-                           mp.shoot_tolerance, &landing);
-    if (!(s > 0)) { ++n_refine; continue; }
-    const Eigen::Vector3d v = s * u;
-    if (!realise(Jv, model.limits.qd_max, v, qd)) { ++n_refine; continue; }
-    ThrowCandidate cand;
-    cand.q = Eigen::VectorXd::Zero(model.total_dof());
-    cand.qd = Eigen::VectorXd::Zero(model.total_dof());
-    cand.q.head(n) = q;
-    cand.qd.head(n) = qd;
-    if (mobile) {
-      const double yaw = base_now.z();
-      Eigen::Vector2d world_shift = Eigen::Rotation2Dd(yaw) * pd.base_shift;
-      Eigen::Vector3d pose(base_now.x() + world_shift.x(), base_now.y() + world_shift.y(), yaw);
-      cand.q[n] = pose.x(), cand.q[n + 1] = pose.y();
-      cand.base_pose = pose;
-    }
-    cand.phi = phi;
-    cand.gamma = gamma;
-    cand.release_position = E;
-    cand.release_velocity = v;
-    cand.predicted_landing = landing;
-    cand.speed_margin = cap - s;
-    cand.source = source;
-    out.candidates.push_back(std::move(cand));
+    if (!close_candidate(flight, model, mp, B, pd, q, E, u, Jv, cap, phi, gamma, base_now, source, qd,
+                         out.candidates))
+      ++n_refine;
   }
-  if (out.candidates.empty()) {
-    out.reason = "no hedgehog cell reaches the box at (" + std::to_string(B.x()) + ", " +
-                 std::to_string(B.y()) + ", " + std::to_string(B.z()) + "): " +
-                 std::to_string(n_geom) + " out of geometric reach, " + std::to_string(n_speed) +
-                 " too slow (need speed <= cell max - " + std::to_string(mp.min_speed_margin) +
-                 " m/s), " + std::to_string(n_limit) + " outside joint 1 limits, " +
-                 std::to_string(n_palm) + " velocity into the palm, " + std::to_string(n_j7) +
-                 " last joint limits, " + std::to_string(n_refine) + " failed the exact flight solve";
-  }
+  if (out.candidates.empty())
+    out.reason = no_candidate_reason(B, mp, n_geom, n_speed, n_limit, n_palm, n_j7, n_refine);
   return out;
 }
 
