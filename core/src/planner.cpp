@@ -748,13 +748,16 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
     queue.push_back({t_rel, k - 1, s.idx, std::move(res.trajectory), lc});
     std::push_heap(queue.begin(), queue.end(), later);
   }
+  // Otherwise (exhaustive, robust, or largest margin): candidates in order, each verified.
   for (const auto& s : order) {
     if (lazy) break;
     if (!opt_.exhaustive) {
-      if (opt_.cost == PlannerOptions::Cost::ShortestDuration && best >= 0 &&
-          s.bound >= (opt_.robust ? best_cost + 1e3 : best_cost))
-        break;  // robust: best_cost = t_rel - 1e3 * covered, so this fires once the window is covered
-      // robust with cost: margin compares every candidate (the least margin over the window)
+      // robust by duration: best_cost = t_rel - 1e3 * covered, so this fires once the window is covered
+      if (opt_.robust && opt_.cost == PlannerOptions::Cost::ShortestDuration && best >= 0 &&
+          s.bound >= best_cost + 1e3)
+        break;
+      // largest margin: candidates come by speed margin, the first verified is taken; robust with
+      // cost: margin compares every candidate (the least margin over the window)
       if (opt_.cost == PlannerOptions::Cost::LargestMargin && !opt_.robust && best >= 0) break;
       if (plan.trajectories >= opt_.max_trajectories) break;
     }
@@ -764,12 +767,6 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
     if (!generate_and_land(c, res, lc)) continue;
     const Trajectory& traj = res.trajectory;
     const double t_rel = traj.target_time();
-    // A candidate that cannot beat the best verified one is not verified or checked: selection
-    // keeps the first of equal costs, so the result is the exhaustive one (which does verify all).
-    if (!opt_.exhaustive && !opt_.robust && best >= 0) {
-      const double pre_cost = opt_.cost == PlannerOptions::Cost::ShortestDuration ? t_rel : -lc.margin;
-      if (!(pre_cost < best_cost)) continue;
-    }
     if (!verify_and_check(c, traj, t_rel)) continue;
     double cost = opt_.cost == PlannerOptions::Cost::ShortestDuration ? t_rel : -lc.margin;
     WindowResult win;
