@@ -473,3 +473,70 @@ TEST(FclChecker, TargetBoxWallThroughTheHeldObjectIsCaught) {
     EXPECT_TRUE(far.ok) << "q = [" << vec(q) << "]: " << far.reason;
   }
 }
+
+// The sweep skips samples at which a sphere bound proves that no test can fail (the schedule in
+// collision_checker.cpp). Reference: every sample of the same grid (k * step, plus the release
+// instant) checked one by one with check_configuration(), which does not skip. Both must agree on
+// pass/fail, the failure time, link and obstacle; surface and self collisions, held object,
+// seeded random motions (many collide).
+TEST(FclChecker, SkippingSweepAgreesWithEverySampleChecked) {
+  throwkit::Setup& s = panda();
+  CollisionChecker ck(s.robot, &s.object, s.config.env, fcl_check::Params{});
+  auto gen = PluginRegistry::instance().create<TrajectoryGenerator>("trajectory/jerk_limited");
+  gen->configure(s.ctx, YamlReader(YAML::Node(), "test", "params"));
+  const KinematicLimits lim = kinematic_limits(s.robot);
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> u(0, 1);
+  int compared = 0, rejected = 0, skipped_total = 0;
+  for (int it = 0; it < 60; ++it) {
+    TrajectoryRequest rq;
+    rq.start = JointState::zeros(s.robot.dof());
+    rq.target = JointState::zeros(s.robot.dof());
+    for (int i = 0; i < s.robot.dof(); ++i) {
+      const double lo = lim.q_min[i], span = lim.q_max[i] - lim.q_min[i];
+      rq.start.q[i] = lo + span * (0.1 + 0.8 * u(rng));
+      rq.target.q[i] = lo + span * (0.1 + 0.8 * u(rng));
+      rq.target.qd[i] = (u(rng) - 0.5) * lim.qd_max[i];
+    }
+    auto res = gen->generate(rq, lim);
+    if (!res.ok) continue;
+    const Trajectory& tr = res.trajectory;
+    const fcl_check::Result r = ck.check_trajectory(tr);
+    // reference: the same grid, every sample
+    const double dt = ck.sampling_step(tr), T = tr.duration(), t_rel = tr.target_time();
+    std::vector<double> times;
+    const long steps = static_cast<long>(std::ceil(T / dt - 1e-9));
+    bool rel_done = !(t_rel > 0 && t_rel < T);
+    for (long k = 0; k <= steps; ++k) {
+      const double t = std::min(static_cast<double>(k) * dt, T);
+      if (!rel_done && t > t_rel) {
+        rel_done = true;
+        times.push_back(t_rel);
+      }
+      times.push_back(t);
+    }
+    fcl_check::Result ref;
+    int checked = 0;
+    for (double t : times) {
+      ++checked;
+      ref = ck.check_configuration(tr.state_at(t).q, t <= t_rel, t);
+      if (!ref.ok) break;
+    }
+    ++compared;
+    rejected += !ref.ok;
+    if (r.ok) skipped_total += checked - r.samples;
+    ASSERT_EQ(r.ok, ref.ok) << "motion " << it << " from [" << vec(rq.start.q) << "] to [" << vec(rq.target.q)
+                            << "]: sweep " << (r.ok ? "passes" : r.reason) << ", every sample "
+                            << (ref.ok ? "passes" : ref.reason);
+    if (!r.ok) {
+      EXPECT_DOUBLE_EQ(r.time, ref.time) << "motion " << it;
+      EXPECT_EQ(r.link, ref.link) << "motion " << it;
+      EXPECT_EQ(r.obstacle, ref.obstacle) << "motion " << it;
+    }
+  }
+  std::cout << compared << " motions compared, " << rejected << " rejected; the passing ones skipped "
+            << skipped_total << " samples\n";
+  EXPECT_GT(compared, 30);
+  EXPECT_GT(rejected, 0);
+  EXPECT_LT(rejected, compared);
+}

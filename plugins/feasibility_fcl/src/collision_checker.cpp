@@ -151,6 +151,84 @@ struct CollisionChecker::Impl {
   GeomPtr surface, surface_exact, slab;  // inflated surface, exact surface (box), plane slab
   Eigen::VectorXd ref_q;
 
+  // Primitive groups: the primitives one body frame carries (the held object is a group of its
+  // own), with a sphere (centre in that frame) that encloses every member's bounding sphere. A
+  // group's sphere test rejects all its members at once: the same outcome as testing each
+  // member, for a fraction of the work (37 primitives and 447 self pairs on the Panda, in about
+  // a dozen groups).
+  struct Group {
+    int pose_body = -1;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    double radius = 0;
+    bool surface = true;  // members checked against the mounting surface
+  };
+  std::vector<Group> groups;
+  std::vector<std::vector<double>> group_reach;  // per group: distance bound to joint j's origin
+  std::vector<int> group_of;  // group of each primitive
+  int object_group = -1;
+  // self_pairs, ordered by group pair: [begin, end) join groups ga and gb
+  struct GroupPair {
+    int ga = 0, gb = 0;
+    std::size_t begin = 0, end = 0;
+  };
+  std::vector<GroupPair> group_pairs;
+
+  // Along a trajectory: for each sphere test (group vs mounting surface, group pair and
+  // primitive pair, group vs target box part) the earliest time it can fail again. With slack
+  // s > 0 (sphere distance beyond the test's threshold) at time t and v an upper bound of the
+  // rate at which that distance can shrink, the sphere test rejects at every t' < t + s / v, as it
+  // would if evaluated there; samples at which every test is so rejected are skipped (no
+  // kinematics at all). The outcome is the same as testing every sample. The rates: against the
+  // surface and the box, the group's point-speed bound; between two bodies, only the joints
+  // between them change their distance, so the far body's reach from those joints alone.
+  struct Schedule {
+    std::vector<double> surf, pair, box;  // per group; per group pair; per group x box part
+    std::vector<double> pp;               // per self pair (primitive level)
+    std::vector<double> v;                // per group: point-speed bound (m/s)
+    std::vector<double> v_pair, v_pp;     // per group pair, per self pair: distance-rate bounds
+    double next() const {
+      double m = std::numeric_limits<double>::infinity();
+      for (const auto* x : {&surf, &pair, &box})
+        for (double d : *x) m = std::min(m, d);
+      return m;
+    }
+  };
+  // Rate bound of the distance between a point on body `lo` and one on body `hi` (lo < hi; -1:
+  // the base), reach_hi: the far point's distance bounds to each joint's origin.
+  double relative_speed(int lo, int hi, const std::vector<double>& reach_hi, const Eigen::VectorXd& qd_abs) const {
+    double v = 0;
+    for (int j = std::max(lo + 1, 0); j <= hi && j < model.dof(); ++j) v += qd_abs[j] * reach_hi[static_cast<size_t>(j)];
+    return v;
+  }
+  void rates(const Eigen::VectorXd& qd_abs, Schedule& S) const {
+    S.v_pair.resize(group_pairs.size());
+    for (size_t k = 0; k < group_pairs.size(); ++k) {
+      const int a = group_pairs[k].ga, b = group_pairs[k].gb;
+      const int ba = groups[static_cast<size_t>(a)].pose_body, bb = groups[static_cast<size_t>(b)].pose_body;
+      S.v_pair[k] = relative_speed(std::min(ba, bb), std::max(ba, bb), group_reach[static_cast<size_t>(ba >= bb ? a : b)], qd_abs);
+    }
+    S.v_pp.resize(self_pairs.size());
+    for (size_t k = 0; k < self_pairs.size(); ++k) {
+      const Prim& A = prims[static_cast<size_t>(self_pairs[k].first)];
+      const Prim& B = prims[static_cast<size_t>(self_pairs[k].second)];
+      S.v_pp[k] = relative_speed(std::min(A.pose_body, B.pose_body), std::max(A.pose_body, B.pose_body),
+                                 A.pose_body >= B.pose_body ? A.reach : B.reach, qd_abs);
+    }
+  }
+  static constexpr double kDistanceTolerance = 2e-3;  // m, below FCL 0.7 / libccd distance errors
+  static double resume(double t, double slack, double v) {
+    return v > 0 ? t + (1 - 1e-9) * slack / v : std::numeric_limits<double>::infinity();
+  }
+
+  // Primitive poses of one configuration, computed when first needed; group centres eagerly.
+  struct Poses {
+    std::vector<Eigen::Isometry3d> T;
+    std::vector<unsigned char> have;
+    std::vector<Eigen::Vector3d> gc;
+    const RobotWorkspace* ws = nullptr;
+    Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+  };
+
   Impl(const RobotModel& m, const ObjectModel* o, const Environment& e, const Params& prm)
       : model(m), object(o), env(e), p(prm) {}
 
@@ -165,17 +243,48 @@ struct CollisionChecker::Impl {
            fmt(s.box_size.x()) + ", " + fmt(s.box_size.y()) + ", " + fmt(s.box_size.z()) + "] m)";
   }
 
-  // World poses of all primitives for arm configuration q (dof() entries) and base shift.
-  void pose_all(RobotWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-                const Eigen::Vector3d& shift, std::vector<Eigen::Isometry3d>& out) const {
+  // Forward kinematics for arm configuration q (dof() entries) and base shift; group centres.
+  void begin_poses(RobotWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                   const Eigen::Vector3d& shift, Poses& P) const {
     forward_kinematics(model, ws, q);
-    for (size_t i = 0; i < prims.size(); ++i) {
-      const Prim& pr = prims[i];
-      Eigen::Isometry3d T =
-          pr.pose_body < 0 ? pr.origin : ws.body_pose[static_cast<size_t>(pr.pose_body)] * pr.origin;
-      T.translation() += shift;
-      out[i] = T;
+    P.ws = &ws;
+    P.shift = shift;
+    P.T.resize(prims.size());
+    P.have.assign(prims.size(), 0);
+    P.gc.resize(groups.size());
+    for (size_t g = 0; g < groups.size(); ++g) {
+      const Group& G = groups[g];
+      P.gc[g] = (G.pose_body < 0 ? G.centre : ws.body_pose[static_cast<size_t>(G.pose_body)] * G.centre) + shift;
     }
+  }
+
+  // World pose of primitive i (computed on first use for this configuration).
+  const Eigen::Isometry3d& pose(Poses& P, int i) const {
+    const size_t k = static_cast<size_t>(i);
+    if (!P.have[k]) {
+      const Prim& pr = prims[k];
+      P.T[k] = pr.pose_body < 0 ? pr.origin : P.ws->body_pose[static_cast<size_t>(pr.pose_body)] * pr.origin;
+      P.T[k].translation() += P.shift;
+      P.have[k] = 1;
+    }
+    return P.T[k];
+  }
+
+  // Every primitive posed (construction-time tests).
+  void pose_all(RobotWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                const Eigen::Vector3d& shift, Poses& P) const {
+    begin_poses(ws, q, shift, P);
+    for (size_t i = 0; i < prims.size(); ++i) pose(P, static_cast<int>(i));
+  }
+
+  // How far group g's sphere is beyond the clearance of the mounting surface (> 0: no member
+  // can be within it).
+  double surface_slack(const Poses& P, int g, const fcl::Transform3d& Ts) const {
+    const Eigen::Vector3d& ctr = P.gc[static_cast<size_t>(g)];
+    const double R = groups[static_cast<size_t>(g)].radius;
+    if (env.mounting.type == MountingSurface::Type::Plane) return ctr.z() - R - (env.mounting.height + c);
+    const Eigen::Vector3d half = 0.5 * env.mounting.box_size + Eigen::Vector3d::Constant(c);
+    return ((ctr - Ts.translation()).cwiseAbs() - half).cwiseMax(0.0).norm() - R;
   }
 
   fcl::Transform3d surface_tf(const Eigen::Vector3d& shift) const {
@@ -210,29 +319,121 @@ struct CollisionChecker::Impl {
     return signed_distance(pr.geom.get(), to_fcl(T), surface_exact.get(), Ts);
   }
 
-  bool pair_hit(int a, int b, const std::vector<Eigen::Isometry3d>& T) const {
+  bool pair_hit(int a, int b, Poses& P) const {
     const Prim& A = prims[static_cast<size_t>(a)];
     const Prim& B = prims[static_cast<size_t>(b)];
-    const double d = (T[static_cast<size_t>(a)].translation() - T[static_cast<size_t>(b)].translation()).norm();
+    const Eigen::Isometry3d& Ta = pose(P, a);
+    const Eigen::Isometry3d& Tb = pose(P, b);
+    const double d = (Ta.translation() - Tb.translation()).norm();
     if (d > A.bound_r + B.bound_r + margin) return false;
-    return collide(A.inflated.get(), to_fcl(T[static_cast<size_t>(a)]), B.inflated.get(),
-                   to_fcl(T[static_cast<size_t>(b)]));
+    return collide(A.inflated.get(), to_fcl(Ta), B.inflated.get(), to_fcl(Tb));
   }
 
+  // Groups and their spheres (after prims), and self_pairs ordered by group pair.
+  // Grouped by carrying frame, the object apart, and by whether the members are checked
+  // against the mounting surface (a group's sphere only stands for its own members).
+  void build_groups() {
+    std::vector<std::vector<int>> members;
+    groups.clear();
+    group_reach.clear();
+    object_group = -1;
+    group_of.assign(prims.size(), -1);
+    for (size_t i = 0; i < prims.size(); ++i) {
+      const bool obj = static_cast<int>(i) == object_prim;
+      int g = -1;
+      for (size_t k = 0; k < groups.size() && g < 0; ++k)
+        if (groups[k].pose_body == prims[i].pose_body && (static_cast<int>(k) == object_group) == obj &&
+            groups[k].surface == prims[i].surface)
+          g = static_cast<int>(k);
+      if (g < 0) {
+        g = static_cast<int>(groups.size());
+        groups.push_back(Group{prims[i].pose_body, Eigen::Vector3d::Zero(), 0.0, prims[i].surface});
+        members.emplace_back();
+        if (obj) object_group = g;
+      }
+      group_of[i] = g;
+      members[static_cast<size_t>(g)].push_back(static_cast<int>(i));
+    }
+    for (size_t g = 0; g < groups.size(); ++g) {
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+      Eigen::Vector3d hi = -lo;
+      for (int i : members[g]) {
+        const Prim& pr = prims[static_cast<size_t>(i)];
+        lo = lo.cwiseMin(pr.origin.translation() - Eigen::Vector3d::Constant(pr.bound_r));
+        hi = hi.cwiseMax(pr.origin.translation() + Eigen::Vector3d::Constant(pr.bound_r));
+      }
+      Group& G = groups[g];
+      G.centre = 0.5 * (lo + hi);
+      for (int i : members[g]) {
+        const Prim& pr = prims[static_cast<size_t>(i)];
+        G.radius = std::max(G.radius, (pr.origin.translation() - G.centre).norm() + pr.bound_r);
+      }
+      G.radius *= 1 + 1e-12;  // rounding: every member sphere strictly inside
+      Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+      at.translation() = G.centre;
+      group_reach.push_back(reach_of(G.pose_body, at, G.radius));
+    }
+  }
+
+  // Point-speed bound of group g for per-DoF speed bounds qd_abs (see prim_speed).
+  double group_speed(size_t g, const Eigen::VectorXd& qd_abs, double base_speed) const {
+    double v = base_speed;
+    for (int j = 0; j <= groups[g].pose_body && j < model.dof(); ++j)
+      v += qd_abs[j] * group_reach[g][static_cast<size_t>(j)];
+    return v;
+  }
+
+  void order_self_pairs() {
+    auto key = [&](const std::pair<int, int>& pr) {
+      const int a = group_of[static_cast<size_t>(pr.first)], b = group_of[static_cast<size_t>(pr.second)];
+      return std::make_pair(std::min(a, b), std::max(a, b));
+    };
+    std::stable_sort(self_pairs.begin(), self_pairs.end(),
+                     [&](const auto& x, const auto& y) { return key(x) < key(y); });
+    for (size_t k = 0; k < self_pairs.size(); ++k) {
+      const auto kk = key(self_pairs[k]);
+      if (group_pairs.empty() || group_pairs.back().ga != kk.first || group_pairs.back().gb != kk.second)
+        group_pairs.push_back(GroupPair{kk.first, kk.second, k, k});
+      group_pairs.back().end = k + 1;
+    }
+  }
+
+  // Surface and self tests of one configuration (posed into P). With a schedule S, tests it
+  // shows cannot fail at t are skipped, and the others update it.
   Result check(const Eigen::Ref<const Eigen::VectorXd>& q_arm, bool holding, double t,
-               const Eigen::Vector3d& shift, RobotWorkspace& ws,
-               std::vector<Eigen::Isometry3d>& T) const {
-    pose_all(ws, q_arm, shift, T);
+               const Eigen::Vector3d& shift, RobotWorkspace& ws, Poses& P, Schedule* S = nullptr) const {
+    begin_poses(ws, q_arm, shift, P);
     const fcl::Transform3d Ts = surface_tf(shift);
     const int n = static_cast<int>(prims.size());
+    const double inf = std::numeric_limits<double>::infinity();
+    if (S && !holding && object_group >= 0) {  // the object's tests are over after release
+      S->surf[static_cast<size_t>(object_group)] = inf;
+      for (size_t k = 0; k < group_pairs.size(); ++k)
+        if (group_pairs[k].ga == object_group || group_pairs[k].gb == object_group) S->pair[k] = inf;
+    }
+    thread_local std::vector<signed char> near;  // per group: -1 unknown, 0 far, 1 near
+    near.assign(groups.size(), -1);
     for (int i = 0; i < n; ++i) {
       if (!prims[static_cast<size_t>(i)].surface) continue;
       if (i == object_prim && !holding) continue;
-      if (surface_hit(i, T[static_cast<size_t>(i)], Ts)) {
+      const int g = group_of[static_cast<size_t>(i)];
+      signed char& gn = near[static_cast<size_t>(g)];
+      if (gn < 0) {
+        if (S && S->surf[static_cast<size_t>(g)] > t) {
+          gn = 0;
+        } else {
+          const double slack = surface_slack(P, g, Ts);
+          gn = slack <= 0;
+          if (S) S->surf[static_cast<size_t>(g)] = slack > 0 ? resume(t, slack, S->v[static_cast<size_t>(g)]) : t;
+        }
+      }
+      if (!gn) continue;
+      const Eigen::Isometry3d& Ti = pose(P, i);
+      if (surface_hit(i, Ti, Ts)) {
         Result r;
         r.ok = false;
         r.time = t;
-        r.distance = surface_distance(i, T[static_cast<size_t>(i)], Ts);
+        r.distance = surface_distance(i, Ti, Ts);
         r.link = prims[static_cast<size_t>(i)].link;
         r.obstacle = "mounting surface";
         r.reason = label(i) + " comes within " + fmt(r.distance) + " m of " + surface_name() +
@@ -241,22 +442,60 @@ struct CollisionChecker::Impl {
       }
     }
     if (p.check_self) {
-      for (const auto& [a, b] : self_pairs) {
-        if ((a == object_prim || b == object_prim) && !holding) continue;
-        if (pair_hit(a, b, T)) {
+      for (size_t gk = 0; gk < group_pairs.size(); ++gk) {
+        const GroupPair& gp = group_pairs[gk];
+        if ((gp.ga == object_group || gp.gb == object_group) && !holding) continue;
+        if (S && S->pair[gk] > t) continue;
+        const double slack = (P.gc[static_cast<size_t>(gp.ga)] - P.gc[static_cast<size_t>(gp.gb)]).norm() -
+                             (groups[static_cast<size_t>(gp.ga)].radius + groups[static_cast<size_t>(gp.gb)].radius + margin);
+        if (slack > 0) {
+          if (S) S->pair[gk] = resume(t, slack, S->v_pair[gk]);
+          continue;
+        }
+        double due = inf;  // the group pair is due again when its first primitive pair is
+        for (size_t k = gp.begin; k < gp.end; ++k) {
+          const auto [a, b] = self_pairs[k];
+          if (S) {
+            if (S->pp[k] > t) {
+              due = std::min(due, S->pp[k]);
+              continue;
+            }
+            const double ps = (pose(P, a).translation() - pose(P, b).translation()).norm() -
+                              (prims[static_cast<size_t>(a)].bound_r + prims[static_cast<size_t>(b)].bound_r + margin);
+            S->pp[k] = ps > 0 ? resume(t, ps, S->v_pp[k]) : t;
+            due = std::min(due, S->pp[k]);
+          }
+          if (!pair_hit(a, b, P)) {
+            if (S && S->pp[k] <= t) {
+              // Spheres overlap but the (inflated) shapes do not: their distance, less FCL's
+              // precision, is the slack (rigid motion: it shrinks at most at the same rate).
+              const Prim& A = prims[static_cast<size_t>(a)];
+              const Prim& B = prims[static_cast<size_t>(b)];
+              fcl::DistanceRequestd rq;
+              rq.gjk_solver_type = fcl::GST_LIBCCD;
+              fcl::DistanceResultd rs;
+              const double d = fcl::distance(A.inflated.get(), to_fcl(pose(P, a)), B.inflated.get(),
+                                             to_fcl(pose(P, b)), rq, rs) - kDistanceTolerance;
+              if (d > 0) {
+                S->pp[k] = resume(t, d, S->v_pp[k]);
+                due = std::min(due, S->pp[k]);
+              }
+            }
+            continue;
+          }
           const Prim& A = prims[static_cast<size_t>(a)];
           const Prim& B = prims[static_cast<size_t>(b)];
           Result r;
           r.ok = false;
           r.time = t;
-          r.distance = signed_distance(A.geom.get(), to_fcl(T[static_cast<size_t>(a)]),
-                                       B.geom.get(), to_fcl(T[static_cast<size_t>(b)]));
+          r.distance = signed_distance(A.geom.get(), to_fcl(pose(P, a)), B.geom.get(), to_fcl(pose(P, b)));
           r.link = A.link;
           r.obstacle = B.pose_body < 0 ? "robot base link '" + B.link + "'" : label(b);
           r.reason = label(a) + " comes within " + fmt(r.distance) + " m of " + r.obstacle +
                      " at t = " + fmt(t) + " s (self-collision margin " + fmt(margin) + " m)";
           return r;
         }
+        if (S) S->pair[gk] = due;
       }
     }
     return {};
@@ -330,9 +569,11 @@ struct CollisionChecker::Impl {
       ref_q = Eigen::Map<const Eigen::VectorXd>(p.reference_q.data(), n);
       check_joint_positions(model, ref_q, "feasibility/fcl: params.reference_q");
     }
+    build_groups();
     RobotWorkspace ws(model);
-    std::vector<Eigen::Isometry3d> T(prims.size());
-    pose_all(ws, ref_q, Eigen::Vector3d::Zero(), T);
+    Poses P;
+    pose_all(ws, ref_q, Eigen::Vector3d::Zero(), P);
+    const std::vector<Eigen::Isometry3d>& T = P.T;
 
     // Leading bodies whose joint axes are all parallel to the surface normal keep their height.
     int prefix = 0;
@@ -353,6 +594,7 @@ struct CollisionChecker::Impl {
                              "reference configuration)");
       }
     }
+    build_groups();  // again: the surface exclusions split groups
 
     // Self pairs.
     auto link_of = [&](const Prim& pr) { return pr.pair_body < 0 ? std::string("base") : pr.link; };
@@ -375,13 +617,14 @@ struct CollisionChecker::Impl {
         if (A.pair_body == B.pair_body || std::abs(A.pair_body - B.pair_body) == 1) continue;
         if (A.pair_body < 0 && B.pair_body < 0) continue;
         if (allowed.count({link_of(A), link_of(B)}) || allowed.count({A.link, B.link})) continue;
-        if (pair_hit(static_cast<int>(a), static_cast<int>(b), T)) {
+        if (pair_hit(static_cast<int>(a), static_cast<int>(b), P)) {
           exclusions.push_back("self: " + label(static_cast<int>(a)) + " / " +
                                label(static_cast<int>(b)) + " (collide at the reference configuration)");
           continue;
         }
         self_pairs.emplace_back(static_cast<int>(a), static_cast<int>(b));
       }
+    order_self_pairs();
   }
 
   double prim_speed(const Prim& pr, const Eigen::VectorXd& qd_abs, double base_speed) const {
@@ -427,9 +670,9 @@ Result CollisionChecker::check_configuration(const Eigen::VectorXd& q, bool hold
                 " entries; robot '" + m.name + "' has " + std::to_string(m.total_dof()));
   require_finite(q, "feasibility/fcl: configuration");
   RobotWorkspace ws(m);
-  std::vector<Eigen::Isometry3d> T(impl_->prims.size());
+  Impl::Poses P;
   Result r = impl_->check(q.head(m.dof()), holding && impl_->object_prim >= 0, time,
-                          Eigen::Vector3d(base_shift.x(), base_shift.y(), 0.0), ws, T);
+                          Eigen::Vector3d(base_shift.x(), base_shift.y(), 0.0), ws, P);
   r.samples = 1;
   return r;
 }
@@ -517,23 +760,63 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
   const double dt = sampling_step(traj);
   const double T_end = traj.duration(), t_rel = traj.target_time();
   const int n = traj.dofs(), na = m.dof();
+  // The schedule of group tests (see Impl::Schedule): speed bounds from the exact per-DoF speed
+  // maxima; tests that never apply start at infinity.
+  const double inf = std::numeric_limits<double>::infinity();
+  const size_t G = impl_->groups.size();
+  Impl::Schedule S;
+  {
+    Eigen::VectorXd qd_abs = Eigen::VectorXd::Zero(n);
+    for (int i = 0; i < n; ++i)
+      for (const auto& sg : traj.segments(i)) qd_abs[i] = std::max(qd_abs[i], segment_max_speed(sg));
+    const double vb = m.base.present ? std::hypot(qd_abs[na], qd_abs[na + 1]) : 0.0;
+    S.v.resize(G);
+    for (size_t g = 0; g < G; ++g) S.v[g] = impl_->group_speed(g, qd_abs, vb);
+    impl_->rates(qd_abs, S);
+    S.pp.assign(impl_->self_pairs.size(), 0.0);
+    S.surf.assign(G, inf);
+    if (scene)
+      for (size_t i = 0; i < impl_->prims.size(); ++i)
+        if (impl_->prims[i].surface) S.surf[static_cast<size_t>(impl_->group_of[i])] = 0.0;
+    S.pair.assign(impl_->group_pairs.size(), scene && impl_->p.check_self ? 0.0 : inf);
+    S.box.assign(G * BoxParts::kParts, box ? 0.0 : inf);
+  }
   Eigen::VectorXd q(n), qd(n), qdd(n), q0(n);
   traj.sample(0.0, q0, qd, qdd);
   RobotWorkspace ws(m);
-  std::vector<Eigen::Isometry3d> T(impl_->prims.size());
+  Impl::Poses P;
   const bool obj = impl_->object_prim >= 0;
   const long steps = static_cast<long>(std::ceil(T_end / dt - 1e-9));
   int count = 0;
   bool release_done = !(t_rel > 0 && t_rel < T_end);  // exact release sample, if interior
-  // Robot links (and the object while held) against the box parts, at the poses in T.
+  // Robot links (and the object while held) against the box parts, at the poses in P; a
+  // group's sphere clear of a part clears all its members.
+  std::vector<unsigned char> group_parts(impl_->groups.size());  // bit k: may touch part k
   auto box_hit = [&](double t, bool holding) -> Result {
     Result r;
+    for (size_t g = 0; g < G; ++g) {
+      unsigned char bits = 0;
+      const bool gone = static_cast<int>(g) == impl_->object_group && !holding;
+      for (int k = 0; k < BoxParts::kParts; ++k) {
+        double& next = S.box[g * BoxParts::kParts + static_cast<size_t>(k)];
+        if (gone) next = inf;
+        if (next > t) continue;
+        const double slack = (P.gc[g] - parts.centre[k]).norm() - (impl_->groups[g].radius + parts.rad[k]);
+        next = slack > 0 ? Impl::resume(t, slack, S.v[g]) : t;
+        if (slack <= 0) bits |= 1u << k;
+      }
+      group_parts[g] = bits;
+    }
     for (size_t i = 0; i < impl_->prims.size(); ++i) {
       const auto& pr = impl_->prims[i];
       if (static_cast<int>(i) == impl_->object_prim && !holding) continue;
+      const unsigned char bits = group_parts[static_cast<size_t>(impl_->group_of[i])];
+      if (!bits) continue;
       for (int k = 0; k < BoxParts::kParts; ++k) {
-        if ((T[i].translation() - parts.centre[k]).norm() > pr.bound_r + parts.rad[k]) continue;
-        if (!collide(pr.geom.get(), to_fcl(T[i]), parts.geom[k].get(), parts.tf[k])) continue;
+        if (!(bits >> k & 1u)) continue;
+        const Eigen::Isometry3d& Ti = impl_->pose(P, static_cast<int>(i));
+        if ((Ti.translation() - parts.centre[k]).norm() > pr.bound_r + parts.rad[k]) continue;
+        if (!collide(pr.geom.get(), to_fcl(Ti), parts.geom[k].get(), parts.tf[k])) continue;
         r.ok = false;
         r.time = t;
         r.link = pr.link;
@@ -545,19 +828,26 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
     }
     return r;
   };
+  double next_due = 0;  // no group test can fail before this time: samples before it are skipped
   auto at = [&](double t) -> Result {
+    if (t < next_due) return Result{};
     traj.sample(t, q, qd, qdd);
     Eigen::Vector3d shift = Eigen::Vector3d::Zero();
     if (m.base.present) shift.head<2>() = q.segment<2>(na) - q0.segment<2>(na);
     ++count;
     const bool holding = obj && t <= t_rel;
     if (scene) {
-      Result r = impl_->check(q.head(na), holding, t, shift, ws, T);  // poses T as well
-      if (!r.ok || !box) return r;
+      Result r = impl_->check(q.head(na), holding, t, shift, ws, P, &S);  // poses P as well
+      if (!r.ok) return r;
     } else {
-      impl_->pose_all(ws, q.head(na), shift, T);
+      impl_->begin_poses(ws, q.head(na), shift, P);
     }
-    return box_hit(t, holding);
+    if (box) {
+      Result r = box_hit(t, holding);
+      if (!r.ok) return r;
+    }
+    next_due = S.next();
+    return Result{};
   };
   for (long k = 0; k <= steps; ++k) {
     const double t = std::min(static_cast<double>(k) * dt, T_end);

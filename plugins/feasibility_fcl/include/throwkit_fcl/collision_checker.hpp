@@ -32,6 +32,17 @@
 //  - between two primitives (tested inflated by a total margin m = f c + self_margin), two points
 //    approach each other by at most f c within half a step, so the true distance stays >=
 //    self_margin >= 0 at all times: no contact between samples is missed.
+//
+// Skipped samples. Every test starts with a bounding-sphere test (per primitive, and per group
+// of the primitives one body carries). Where a sphere distance exceeds its test's threshold by
+// s, with v a bound of how fast that distance can shrink on this trajectory (point-speed bounds
+// as above; between two bodies only the joints between them count), the sphere test would reject
+// at every sample before t + s / v, so the checker does not evaluate it there; where the spheres
+// overlap but two primitives' inflated shapes are apart, their FCL distance (less 2 mm for FCL's
+// precision) is the slack. Samples at which nothing can fail are skipped outright (no forward
+// kinematics). The verdict, failure time, link and obstacle are those of checking every sample
+// (test FclChecker.SkippingSweepAgreesWithEverySampleChecked); Result::samples counts the
+// configurations actually evaluated.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>
@@ -78,7 +89,7 @@ struct Result {
   double time = 0;        ///< s, trajectory (or flight) time of the failure
   double distance = 0;    ///< m, signed distance of the failing pair (negative: penetration)
   std::string link, obstacle;
-  int samples = 0;        ///< configurations checked
+  int samples = 0;        ///< configurations evaluated (grid samples where nothing could fail are skipped)
   double step = 0;        ///< sampling step used (s)
 };
 
