@@ -652,6 +652,7 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
   VerifyOptions vopt = opt_.verify;
   vopt.check_cartesian = opt_.cartesian_limit && m.cartesian.max_speed > 0;
   vopt.payload_mass = setup_.object.mass;
+  vopt.earliest = false;  // the verdict is all the planner needs (and a true violation as the reason)
   // Full verification, then the checking plugins; rejections are tallied by stage.
   auto verify_and_check = [&](const ThrowCandidate& c, const Trajectory& traj, double t_rel) -> bool {
     auto tt = Clock::now();

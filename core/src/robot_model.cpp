@@ -393,6 +393,26 @@ RobotModel load_robot_model(const std::string& urdf_file, const std::string& lim
   return model;
 }
 
+namespace {
+// R0 * Rot(axis, q). For an axis along +-x, +-y or +-z (every URDF joint of the shipped robots)
+// the product is two column combinations and one copy; other axes go through AngleAxis.
+inline Eigen::Matrix3d joint_rotation(const Eigen::Matrix3d& R0, const Eigen::Vector3d& axis, double q) {
+  int a = -1;
+  if (axis.x() == 0 && axis.y() == 0) a = 2;
+  else if (axis.y() == 0 && axis.z() == 0) a = 0;
+  else if (axis.z() == 0 && axis.x() == 0) a = 1;
+  if (a < 0 || std::abs(axis[a]) != 1.0) return R0 * Eigen::AngleAxisd(q, axis).toRotationMatrix();
+  const double sq = axis[a] > 0 ? q : -q;
+  const double c = std::cos(sq), s = std::sin(sq);
+  const int i = (a + 1) % 3, j = (a + 2) % 3;  // rotation in the (i, j) plane
+  Eigen::Matrix3d R;
+  R.col(i) = c * R0.col(i) + s * R0.col(j);
+  R.col(j) = c * R0.col(j) - s * R0.col(i);
+  R.col(a) = R0.col(a);
+  return R;
+}
+}  // namespace
+
 const Eigen::Isometry3d& forward_kinematics(const RobotModel& model, RobotWorkspace& ws,
                                             const Eigen::Ref<const Eigen::VectorXd>& q) {
   const int n = model.dof();
@@ -400,15 +420,18 @@ const Eigen::Isometry3d& forward_kinematics(const RobotModel& model, RobotWorksp
     throw Error("forward_kinematics: q has " + std::to_string(q.size()) + " entries, robot '" +
                 model.name + "' has " + std::to_string(n) + " arm joints (workspace built for " +
                 std::to_string(ws.body_pose.size()) + ")");
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (int i = 0; i < n; ++i) {
     const Body& b = model.bodies[static_cast<size_t>(i)];
-    Eigen::Isometry3d J = b.parent_to_joint;
-    J.linear() = J.linear() * Eigen::AngleAxisd(q[i], b.axis).toRotationMatrix();
-    T = T * J;
-    ws.body_pose[static_cast<size_t>(i)] = T;
+    p += R * b.parent_to_joint.translation();
+    R = R * joint_rotation(b.parent_to_joint.linear(), b.axis, q[i]);
+    Eigen::Isometry3d& T = ws.body_pose[static_cast<size_t>(i)];
+    T.linear() = R;
+    T.translation() = p;
   }
-  ws.tool = T * model.tool_offset;
+  ws.tool.linear() = R * model.tool_offset.linear();
+  ws.tool.translation() = p + R * model.tool_offset.translation();
   return ws.tool;
 }
 
@@ -451,7 +474,7 @@ void inverse_dynamics(const RobotModel& model, RobotWorkspace& ws,
   for (int i = 0; i < n; ++i) {
     const size_t k = static_cast<size_t>(i);
     const Body& b = model.bodies[k];
-    ws.R[k] = b.parent_to_joint.linear() * Eigen::AngleAxisd(q[i], b.axis).toRotationMatrix();
+    ws.R[k] = joint_rotation(b.parent_to_joint.linear(), b.axis, q[i]);
     ws.p[k] = b.parent_to_joint.translation();
     ws.z[k] = b.axis;
     const Eigen::Matrix3d& R = ws.R[k];  // parent <- body

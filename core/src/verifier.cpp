@@ -133,6 +133,7 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
   }
   Earliest e;
   if (auto v = verify_kinematics(traj, lim, opt)) e.v = v;
+  if (e.v && !opt.earliest) return e.v;
 
   const bool torque = opt.check_torque && model.limits.tau_max.size() == na;
   const bool cart = opt.check_cartesian && model.cartesian.max_speed > 0;
@@ -166,8 +167,8 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
       }
     }
     const double cart_skip = opt.cartesian_prefilter ? model.cartesian.max_speed + opt.tolerance : -1.0;
-    for (double t : times) {
-      if (e.v && t > e.v->time) break;
+    // One sample: torque, then Cartesian speed; offers what it finds.
+    auto at = [&](double t) {
       traj.sample(t, q, qd, qdd);
       if (torque) {
         inverse_dynamics(model, ws, q.head(na), qd.head(na), qdd.head(na), tau, opt.payload_mass);
@@ -183,7 +184,7 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
         double bound = 0;
         for (int i = 0; i < na; ++i) bound += reach[i] * std::abs(qd[i]);
         if (n == na + 2) bound += qd.tail<2>().norm();
-        if (bound * (1 + 1e-12) + 1e-12 <= cart_skip) continue;  // torque was checked above
+        if (bound * (1 + 1e-12) + 1e-12 <= cart_skip) return;  // torque was checked above
         jacobian(model, ws, q.head(na), J);
         Eigen::Vector3d v = J.topRows<3>() * qd.head(na);
         if (n == na + 2) v.head<2>() += qd.tail<2>();  // base translation carries the arm
@@ -191,6 +192,19 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
         if (sp > model.cartesian.max_speed + opt.tolerance)
           e.offer("cartesian_speed", -1, t, sp, model.cartesian.max_speed);
       }
+    };
+    if (opt.earliest) {
+      for (double t : times) {
+        if (e.v && t > e.v->time) break;
+        at(t);
+      }
+    } else {
+      // Any violation will do: every stride-th sample first (a violation lasting a few samples
+      // shows up there), then the rest; the same samples in all, so the same verdict.
+      const size_t stride = static_cast<size_t>(std::max(1, opt.coarse_stride));
+      for (size_t k = 0; k < times.size() && !e.v; k += stride) at(times[k]);
+      for (size_t k = 0; k < times.size() && !e.v; ++k)
+        if (k % stride != 0) at(times[k]);
     }
   }
   return e.v;

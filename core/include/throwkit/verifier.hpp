@@ -25,6 +25,11 @@ struct VerifyOptions {
   /// Skip the Jacobian at samples where sum_i reach_i |qd_i| (chain length from joint i to the
   /// tool) is within the Cartesian limit: same outcome, less work (false: the reference).
   bool cartesian_prefilter = true;
+  /// true: the earliest violation. false: the first one found (the verdict is the same; the
+  /// samples are visited every `coarse_stride`-th first, so a failing trajectory is usually
+  /// rejected after a fraction of them). The planner, which only needs the verdict, uses false.
+  bool earliest = true;
+  int coarse_stride = 8;
 };
 
 struct Violation {
