@@ -5,7 +5,12 @@
 //    of every InTube required_speed in its patch (the property the matcher's rejection rests on);
 //  - the table form with speed bounds (prepare_match with the BRT) returns the same candidates and
 //    the same reason as the table form without them, and the same candidates as the per-query
-//    form (match_direct, full required_speed, no bounds).
+//    form (match_direct, full required_speed, no bounds);
+//  - the lazy fixed-base form (MatcherParams::lazy, the default: exact aim and BRT look-up only for
+//    entries whose margin bound can still make the hand-over, best-first) returns bit for bit the
+//    candidates (q, qd, release, landing, margin, order, count) and the reason of the form that
+//    evaluates every entry in table order (lazy = false), over 200 seeded targets in the D4.5
+//    experiment range and 60 outside it, with 16 and 64 candidates, with and without the BRT.
 // Failing inputs are printed.
 #include <gtest/gtest.h>
 
@@ -139,6 +144,72 @@ TEST(HedgehogMatchBrt, BoundsChangeNothing) {
   std::printf("candidates compared: %d, queries without candidates: %d of 80\n", total, empty);
   EXPECT_GT(total, 0);
   EXPECT_GT(empty, 0);  // the range reaches infeasible targets too (reasons compared)
+}
+
+void expect_same_bits(const ProposalResult& a, const ProposalResult& b) {
+  EXPECT_EQ(a.reason, b.reason);
+  ASSERT_EQ(a.candidates.size(), b.candidates.size()) << a.reason << " | " << b.reason;
+  for (size_t k = 0; k < a.candidates.size(); ++k) {
+    const ThrowCandidate &x = a.candidates[k], &y = b.candidates[k];
+    SCOPED_TRACE("candidate " + std::to_string(k));
+    EXPECT_EQ(x.q, y.q);
+    EXPECT_EQ(x.qd, y.qd);
+    EXPECT_EQ(x.phi, y.phi);
+    EXPECT_EQ(x.gamma, y.gamma);
+    EXPECT_EQ(x.release_position, y.release_position);
+    EXPECT_EQ(x.release_velocity, y.release_velocity);
+    EXPECT_EQ(x.predicted_landing, y.predicted_landing);
+    EXPECT_EQ(x.speed_margin, y.speed_margin);
+    EXPECT_EQ(x.base_pose.has_value(), y.base_pose.has_value());
+    EXPECT_EQ(x.source, y.source);
+  }
+}
+
+TEST(HedgehogMatchBrt, LazyEqualsExactOrder) {
+  const RobotModel& m = panda();
+  HedgehogParams P;
+  P.samples = 20000;
+  P.threads = 2;
+  auto hh = Hedgehog::build(m, P);
+  const auto& b = gravity_brt();
+  const FlightModel& flight = *b.fx->flight;
+  MatcherParams lazy, exact;
+  exact.lazy = false;
+  auto table = prepare_match(*hh, m, lazy, b.brt.get());
+  ASSERT_FALSE(table->usable.empty());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> dist(0.6, 1.3), height(-0.3, -0.05), az(-M_PI, M_PI);
+  std::uniform_real_distribution<double> far_dist(0.0, 3.5), far_height(-1.2, 1.2);
+  int total = 0, empty = 0;
+  for (int i = 0; i < 260; ++i) {
+    const bool in_range = i < 200;
+    const double r = in_range ? dist(rng) : far_dist(rng), z = in_range ? height(rng) : far_height(rng);
+    const double th = az(rng);
+    ThrowQuery q;
+    q.box.center = Eigen::Vector3d(r * std::cos(th), r * std::sin(th), z);
+    q.current = JointState::zeros(m.total_dof());
+    const int nc = i % 3 == 2 ? 64 : 16;
+    lazy.max_candidates = exact.max_candidates = nc;
+    // every 13th target also without the BRT (the flight model alone finds the speeds)
+    const Brt* brt = i % 13 == 0 ? nullptr : b.brt.get();
+    SCOPED_TRACE("target " + std::to_string(i) + ": r=" + std::to_string(r) + " z=" + std::to_string(z) +
+                 " az=" + std::to_string(th) + " max_candidates=" + std::to_string(nc) +
+                 (brt ? "" : " no BRT"));
+    const ProposalResult a = match(*hh, *table, m, flight, brt, lazy, q, "t");
+    const ProposalResult c = match(*hh, *table, m, flight, brt, exact, q, "t");
+    expect_same_bits(a, c);
+    if (HasFailure()) {
+      std::printf("first failing target %d: (%.17g, %.17g, %.17g)\n", i, q.box.center.x(), q.box.center.y(),
+                  q.box.center.z());
+      return;
+    }
+    total += static_cast<int>(a.candidates.size());
+    empty += a.candidates.empty();
+  }
+  std::printf("candidates compared: %d, queries without candidates (reasons compared): %d of 260\n", total,
+              empty);
+  EXPECT_GT(total, 1000);
+  EXPECT_GT(empty, 10);
 }
 
 }  // namespace

@@ -160,6 +160,7 @@ MatcherParams read_matcher_params(const YamlReader& y) {
   p.shoot_tolerance = y.get_double_in("shoot_tolerance", p.shoot_tolerance, 1e-12, 0.01);
   p.max_base_travel = y.get_double_in("max_base_travel", p.max_base_travel, 0.0, 100.0);
   p.precompute = y.get_bool("precompute", p.precompute);
+  p.lazy = y.get_bool("lazy", p.lazy);
   return p;
 }
 
@@ -229,6 +230,32 @@ std::shared_ptr<const MatchTable> prepare_match(const Hedgehog& hh, const RobotM
       Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>>(T->jv.data() + gi * 3 * n, 3, n) = Jv;
     }
   }
+  // Fixed-base scan data: the same expressions the per-query aim evaluates, so the same bits.
+  T->sphi.resize(nphi);
+  T->cphi.resize(nphi);
+  for (int ip = 0; ip < nphi; ++ip) {
+    T->sphi[ip] = std::sin(P.phi_at(ip));
+    T->cphi[ip] = std::cos(P.phi_at(ip));
+  }
+  for (int c = 0; c < ncells; ++c) {
+    const int ig = c % ng, ip = (c / ng) % nphi;
+    const double sphi = T->sphi[ip], cphi = T->cphi[ip];
+    auto entries = hh.cell(c);
+    for (int k = 0; k < static_cast<int>(entries.size()); ++k) {
+      const std::uint32_t gi = T->offset[c] + k;
+      if (T->status[gi] != 0) continue;
+      const double rho = entries[k].reach;
+      MatchTable::Usable u;
+      u.r2s2 = rho * rho * sphi * sphi;
+      u.mrc = -rho * cphi;
+      u.height = entries[k].height;
+      u.speed = entries[k].speed;
+      u.gi = gi;
+      u.cell = static_cast<std::uint32_t>(c);
+      u.ig = static_cast<std::uint16_t>(ig);
+      T->usable.push_back(u);
+    }
+  }
   return T;
 }
 
@@ -264,50 +291,23 @@ ProposalResult match(const Hedgehog& hh, const RobotModel& model, const FlightMo
   return match_direct(hh, model, flight, brt, mp, query, source);
 }
 
-ProposalResult match(const Hedgehog& hh, const MatchTable& T, const RobotModel& model,
-                     const FlightModel& flight, const Brt* brt, const MatcherParams& mp,
-                     const ThrowQuery& query, const std::string& source) {
-  ProposalResult out;
-  if (T.dof != model.dof() || static_cast<int>(T.offset.size()) != hh.params().cells() + 1)
-    throw Error("feasibility/hedgehog: match table was prepared for another hedgehog or robot");
-  const HedgehogParams& P = hh.params();
-  const int n = model.dof();
-  const bool mobile = model.base.present;
-  if (!hh.joint1_equivariant())
-    throw Error("feasibility/hedgehog: joint 1 of robot '" + model.name +
-                "' does not rotate about the vertical base axis; aiming needs it");
-  const Eigen::Vector3d B = query.box.center;
-  const double rhoB = B.head<2>().norm();
-  const double azB = std::atan2(B.y(), B.x());
-  const Body& b0 = model.bodies.front();
-  const double j1sign = (b0.parent_to_joint.linear() * b0.axis).z() > 0 ? 1.0 : -1.0;
-  const int nphi = P.nphi(), ng = P.ngamma();
+namespace {
 
-  auto required = [&](double d, double dz, double gamma, double cap, double* guess) -> bool {
-    if (!brt) {
-      *guess = 0;
-      return true;  // the flight model decides below
-    }
-    RequiredSpeed rs = brt->required_speed_core(-d, dz, gamma);  // same status and speed
-    if (!rs.in_tube()) return false;
-    *guess = rs.speed;
-    return rs.speed <= cap - mp.min_speed_margin;
-  };
-
-  // Reused across queries on this thread (no allocation once warm).
-  thread_local std::vector<Pending> pend;
-  pend.clear();
-  int n_geom = 0, n_speed = 0, n_limit = 0, n_palm = 0, n_refine = 0, n_j7 = 0;
-  const double q1_min = model.limits.q_min[0], q1_max = model.limits.q_max[0];
-  // Speed lower bounds (MatchTable::speed_lb), only with the BRT they were made from.
-  const bool use_lb = brt && T.lb_brt == brt && !T.speed_lb.empty();
-  const double lb_zmin = brt ? brt->params().index.z_min : 0, lb_zstep = brt ? brt->params().index.z_step : 1;
-  const double lb_inv_dd = 1.0 / T.lb_dd;
-  // Bound of the entry's BRT patch; -inf (no rejection) where the bounds do not apply.
-  auto speed_bound = [&](double d, double dz, int ig) -> double {
-    const double fz = (dz - lb_zmin) / lb_zstep;  // as Brt::required_speed computes it
+// Speed lower bound of an entry's BRT patch (MatchTable::speed_lb); -inf (no rejection) where the
+// bounds do not apply or were not made from this BRT.
+struct SpeedBound {
+  const MatchTable& T;
+  bool use = false;
+  double zmin = 0, zstep = 1, inv_dd = 1;
+  SpeedBound(const MatchTable& table, const Brt* brt) : T(table) {
+    use = brt && T.lb_brt == brt && !T.speed_lb.empty();
+    if (brt) zmin = brt->params().index.z_min, zstep = brt->params().index.z_step;
+    inv_dd = 1.0 / T.lb_dd;
+  }
+  double operator()(double d, double dz, int ig) const {
+    const double fz = (dz - zmin) / zstep;  // as Brt::required_speed computes it
     if (!(fz >= 0 && fz <= T.lb_nz)) return -std::numeric_limits<double>::infinity();
-    const int kd = static_cast<int>(d * lb_inv_dd);
+    const int kd = static_cast<int>(d * inv_dd);
     if (kd < 0 || kd >= T.lb_nd) return -std::numeric_limits<double>::infinity();
     // The z cell required_speed uses; both neighbours near a cell boundary (rounding).
     const int iz0 = std::clamp(static_cast<int>(fz - 1e-7), 0, T.lb_nz - 1);
@@ -315,7 +315,94 @@ ProposalResult match(const Hedgehog& hh, const MatchTable& T, const RobotModel& 
     const float* b = T.speed_lb.data() + static_cast<std::size_t>(ig) * T.lb_nd + kd;
     const std::size_t stride = static_cast<std::size_t>(T.lb_ng) * T.lb_nd;
     return std::min(b[iz0 * stride], b[iz1 * stride]);
-  };
+  }
+};
+
+// BRT speed test of an entry at horizontal distance d: the required speed (the guess of the
+// flight solve) when it is InTube and at most the entry's speed minus the margin. Without a BRT
+// every entry passes with guess 0 (the flight model decides in the close).
+bool brt_speed(const Brt* brt, const MatcherParams& mp, double d, double dz, double gamma, double cap,
+               double* guess) {
+  if (!brt) {
+    *guess = 0;
+    return true;
+  }
+  RequiredSpeed rs = brt->required_speed_core(-d, dz, gamma);  // same status and speed
+  if (!rs.in_tube()) return false;
+  *guess = rs.speed;
+  return rs.speed <= cap - mp.min_speed_margin;
+}
+
+// Joint 1 aim of a fixed-base entry at distance d: the world rotation alpha that turns w = E_xy +
+// d e_v onto the box azimuth azB, and whether joint 1 reaches it (within its limits, up to 2 pi).
+// q1_0 is the table's joint 1 (the hedgehog's; the last-joint turn leaves it alone).
+bool aim_joint1(double q1_0, double j1sign, double q1_min, double q1_max, double azB, double azimuth,
+                double rho, double d, double sphi, double cphi, double* alpha_out) {
+  const double wo = std::atan2(d * sphi, rho + d * cphi);
+  const double alpha = wrap_pi(azB - azimuth - wo);
+  const double q1 = q1_0 + j1sign * alpha;
+  *alpha_out = alpha;
+  return (q1 >= q1_min && q1 <= q1_max) || (q1 + 2 * M_PI >= q1_min && q1 + 2 * M_PI <= q1_max) ||
+         (q1 - 2 * M_PI >= q1_min && q1 - 2 * M_PI <= q1_max);
+}
+
+// The close of a table entry (accepted with rotation pd.alpha): configuration, cell direction,
+// tool position and velocity Jacobian turned by joint 1, then close_candidate.
+bool close_table_entry(const Hedgehog& hh, const MatchTable& T, const RobotModel& model,
+                       const FlightModel& flight, const MatcherParams& mp, const Eigen::Vector3d& B,
+                       const Pending& pd, double j1sign, const Eigen::Vector3d& base_now,
+                       const std::string& source, Eigen::VectorXd& q, Eigen::VectorXd& qd,
+                       Eigen::Matrix<double, 3, Eigen::Dynamic>& Jv, std::vector<ThrowCandidate>& out) {
+  const HedgehogParams& P = hh.params();
+  const int n = model.dof(), nphi = P.nphi(), ng = P.ngamma();
+  const HedgehogEntry& e = hh.cell(pd.cell)[pd.entry];
+  const std::size_t gi = T.offset[pd.cell] + pd.entry;
+  const int ig = pd.cell % ng, ip = (pd.cell / ng) % nphi;
+  const double phi = P.phi_at(ip), gamma = P.gamma_at(ig);
+  q = Eigen::Map<const Eigen::VectorXd>(T.q.data() + gi * n, n);
+  q[0] += j1sign * pd.alpha;
+  for (double k2 : {0.0, 2 * M_PI, -2 * M_PI})
+    if (q[0] + k2 >= model.limits.q_min[0] && q[0] + k2 <= model.limits.q_max[0]) {
+      q[0] += k2;
+      break;
+    }
+  const Eigen::Vector3d u = cell_direction(e.azimuth + pd.alpha, phi, gamma);
+  // Joint 1 turned by alpha turns the tool position and the velocity Jacobian about z.
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(pd.alpha, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Jv.noalias() = Rz * Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>>(T.jv.data() + gi * 3 * n, 3, n);
+  const Eigen::Vector3d E = Rz * Eigen::Map<const Eigen::Vector3d>(T.tool.data() + gi * 3) +
+                            Eigen::Vector3d(pd.base_shift.x(), pd.base_shift.y(), 0.0);
+  return close_candidate(flight, model, mp, B, pd, q, E, u, Jv, T.cap[gi], phi, gamma, base_now, source, qd,
+                         out);
+}
+
+double joint1_sign(const RobotModel& model) {
+  const Body& b0 = model.bodies.front();
+  return (b0.parent_to_joint.linear() * b0.axis).z() > 0 ? 1.0 : -1.0;
+}
+
+// Every entry exactly, in table order, then sorted by margin: the mobile base's form, and the
+// fixed base's with lazy = false (the reference of the lazy form).
+ProposalResult match_table_exact(const Hedgehog& hh, const MatchTable& T, const RobotModel& model,
+                                 const FlightModel& flight, const Brt* brt, const MatcherParams& mp,
+                                 const ThrowQuery& query, const std::string& source) {
+  ProposalResult out;
+  const HedgehogParams& P = hh.params();
+  const int n = model.dof();
+  const bool mobile = model.base.present;
+  const Eigen::Vector3d B = query.box.center;
+  const double rhoB = B.head<2>().norm();
+  const double azB = std::atan2(B.y(), B.x());
+  const double j1sign = joint1_sign(model);
+  const int nphi = P.nphi(), ng = P.ngamma();
+
+  // Reused across queries on this thread (no allocation once warm).
+  thread_local std::vector<Pending> pend;
+  pend.clear();
+  int n_geom = 0, n_speed = 0, n_limit = 0, n_palm = 0, n_refine = 0, n_j7 = 0;
+  const double q1_min = model.limits.q_min[0], q1_max = model.limits.q_max[0];
+  const SpeedBound speed_bound(T, brt);
+  const bool use_lb = speed_bound.use;
   for (int iz = 0; iz < P.nz(); ++iz)
     for (int ip = 0; ip < nphi; ++ip) {
       const double phi = P.phi_at(ip), sphi = std::sin(phi), cphi = std::cos(phi);
@@ -328,7 +415,6 @@ ProposalResult match(const Hedgehog& hh, const MatchTable& T, const RobotModel& 
           const double rho = e.reach, dz = e.height - B.z();
           Pending pd{};
           pd.cell = c, pd.entry = k;
-          double w_az_off = 0;  // azimuth of w = E_xy + d e_v relative to theta
           if (!mobile) {
             double disc = rhoB * rhoB - rho * rho * sphi * sphi;
             if (disc < 0) { ++n_geom; continue; }
@@ -339,37 +425,31 @@ ProposalResult match(const Hedgehog& hh, const MatchTable& T, const RobotModel& 
             const std::size_t gi = T.offset[c] + k;
             if (T.status[gi] == 1) { ++n_palm; continue; }
             if (T.status[gi] == 2) { ++n_j7; continue; }
-            // q[0] of the table is the hedgehog's (the last-joint turn leaves joint 1 alone).
-            const double wo = std::atan2(pd.d * sphi, rho + pd.d * cphi);
-            const double alpha = wrap_pi(azB - e.azimuth - wo);
-            const double q1 = T.q[gi * n] + j1sign * alpha;
-            if (!(q1 >= q1_min && q1 <= q1_max) && !(q1 + 2 * M_PI >= q1_min && q1 + 2 * M_PI <= q1_max) &&
-                !(q1 - 2 * M_PI >= q1_min && q1 - 2 * M_PI <= q1_max)) {
+            if (!aim_joint1(T.q[gi * n], j1sign, q1_min, q1_max, azB, e.azimuth, rho, pd.d, sphi, cphi,
+                            &pd.alpha)) {
               ++n_limit;
               continue;
             }
             if (use_lb && speed_bound(pd.d, dz, ig) > e.speed - mp.min_speed_margin) { ++n_speed; continue; }
-            if (!required(pd.d, dz, gamma, e.speed, &pd.guess)) { ++n_speed; continue; }
-            pd.alpha = alpha;  // the same rotation the general path below computes
+            if (!brt_speed(brt, mp, pd.d, dz, gamma, e.speed, &pd.guess)) { ++n_speed; continue; }
             pd.margin = e.speed - pd.guess;
             pend.push_back(pd);
             continue;
-          } else {
-            // Free d: least base travel | |B| - |w(d)| | among BRT-feasible distances.
-            double best = std::numeric_limits<double>::infinity();
-            for (double d = 0.05; d <= 4.0; d += 0.01) {
-              double w = std::sqrt(std::max(0.0, rho * rho + d * d + 2 * rho * d * std::cos(phi)));
-              double travel = std::abs(rhoB - w);
-              if (travel >= best || travel > mp.max_base_travel) continue;
-              double g = 0;
-              if (!brt && d != 0.05) continue;
-              if (use_lb && speed_bound(d, dz, ig) > e.speed - mp.min_speed_margin) continue;
-              if (!required(d, dz, gamma, e.speed, &g)) continue;
-              best = travel, pd.d = d, pd.guess = g;
-            }
-            if (!std::isfinite(best)) { ++n_speed; continue; }
           }
-          w_az_off = std::atan2(pd.d * std::sin(phi), rho + pd.d * std::cos(phi));
+          // Mobile: free d, least base travel | |B| - |w(d)| | among BRT-feasible distances.
+          double best = std::numeric_limits<double>::infinity();
+          for (double d = 0.05; d <= 4.0; d += 0.01) {
+            double w = std::sqrt(std::max(0.0, rho * rho + d * d + 2 * rho * d * std::cos(phi)));
+            double travel = std::abs(rhoB - w);
+            if (travel >= best || travel > mp.max_base_travel) continue;
+            double g = 0;
+            if (!brt && d != 0.05) continue;
+            if (use_lb && speed_bound(d, dz, ig) > e.speed - mp.min_speed_margin) continue;
+            if (!brt_speed(brt, mp, d, dz, gamma, e.speed, &g)) continue;
+            best = travel, pd.d = d, pd.guess = g;
+          }
+          if (!std::isfinite(best)) { ++n_speed; continue; }
+          const double w_az_off = std::atan2(pd.d * std::sin(phi), rho + pd.d * std::cos(phi));
           // World rotation alpha: azimuth of w after rotation = azB.
           pd.alpha = wrap_pi(azB - e.azimuth - w_az_off);
           const Eigen::Map<const Eigen::VectorXd> q0 = hh.q(e);
@@ -378,10 +458,8 @@ ProposalResult match(const Hedgehog& hh, const MatchTable& T, const RobotModel& 
           for (double k2 : {0.0, 2 * M_PI, -2 * M_PI})
             if (q1 + k2 >= model.limits.q_min[0] && q1 + k2 <= model.limits.q_max[0]) ok = true;
           if (!ok) { ++n_limit; continue; }
-          if (mobile) {
-            double w = std::sqrt(rho * rho + pd.d * pd.d + 2 * rho * pd.d * std::cos(phi));
-            pd.base_shift = (rhoB - w) * Eigen::Vector2d(std::cos(azB), std::sin(azB));
-          }
+          double w = std::sqrt(rho * rho + pd.d * pd.d + 2 * rho * pd.d * std::cos(phi));
+          pd.base_shift = (rhoB - w) * Eigen::Vector2d(std::cos(azB), std::sin(azB));
           pd.margin = e.speed - pd.guess;
           pend.push_back(pd);
         }
@@ -406,35 +484,154 @@ ProposalResult match(const Hedgehog& hh, const MatchTable& T, const RobotModel& 
       std::sort(pend.begin() + sorted_to, pend.end(), better);
       sorted_to = pend.size();
     }
-    const Pending& pd = pend[pi];
-    const HedgehogEntry& e = hh.cell(pd.cell)[pd.entry];
-    const std::size_t gi = T.offset[pd.cell] + pd.entry;
-    // Gripper rule (palm, last-joint turn) was decided for the entry in prepare_match.
+    // The gripper rule (palm, last-joint turn) was decided for the entry in prepare_match (the
+    // fixed base's scan rejected those entries already).
+    const std::size_t gi = T.offset[pend[pi].cell] + pend[pi].entry;
     if (T.status[gi] == 1) { ++n_palm; continue; }
     if (T.status[gi] == 2) { ++n_j7; continue; }
-    const int ig = pd.cell % ng, ip = (pd.cell / ng) % nphi;
-    const double phi = P.phi_at(ip), gamma = P.gamma_at(ig);
-    q = Eigen::Map<const Eigen::VectorXd>(T.q.data() + gi * n, n);
-    q[0] += j1sign * pd.alpha;
-    for (double k2 : {0.0, 2 * M_PI, -2 * M_PI})
-      if (q[0] + k2 >= model.limits.q_min[0] && q[0] + k2 <= model.limits.q_max[0]) {
-        q[0] += k2;
-        break;
-      }
-    const Eigen::Vector3d u = cell_direction(e.azimuth + pd.alpha, phi, gamma);
-    // Joint 1 turned by alpha turns the tool position and the velocity Jacobian about z.
-    const Eigen::Matrix3d Rz = Eigen::AngleAxisd(pd.alpha, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    Jv.noalias() = Rz * Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>>(T.jv.data() + gi * 3 * n, 3, n);
-    const Eigen::Vector3d E = Rz * Eigen::Map<const Eigen::Vector3d>(T.tool.data() + gi * 3) +
-                              Eigen::Vector3d(pd.base_shift.x(), pd.base_shift.y(), 0.0);
-    const double cap = T.cap[gi];
-    if (!close_candidate(flight, model, mp, B, pd, q, E, u, Jv, cap, phi, gamma, base_now, source, qd,
-                         out.candidates))
+    if (!close_table_entry(hh, T, model, flight, mp, B, pend[pi], j1sign, base_now, source, q, qd, Jv,
+                           out.candidates))
       ++n_refine;
   }
   if (out.candidates.empty())
     out.reason = no_candidate_reason(B, mp, n_geom, n_speed, n_limit, n_palm, n_j7, n_refine);
   return out;
+}
+
+// Fixed base, lazily. Scan: the usable entries (gripper rule passed in prepare_match) that reach
+// the box geometrically and whose BRT speed lower bound leaves the margin; each gets an upper
+// bound of its speed margin, speed - bound (>= speed - required speed, which is the margin, since
+// the bound is below every InTube required speed of the patch). Then best-first over a heap keyed
+// by (margin or its bound, unevaluated before evaluated on equal keys, table index): an
+// unevaluated entry popped gets the exact aim and BRT look-up and goes back with its margin; an
+// evaluated entry popped has no remaining entry that can beat it (every bound left is lower, or
+// equal with a larger index), so it is the next of the exact form's sorted list and is closed.
+// The closes, and so the candidates, are the exact form's, in its order. The no-candidate reason's
+// tallies need every entry: only then (the heap ran empty) a recount adds the entries the scan
+// skipped, with the exact form's test order.
+ProposalResult match_fixed_lazy(const Hedgehog& hh, const MatchTable& T, const RobotModel& model,
+                                const FlightModel& flight, const Brt* brt, const MatcherParams& mp,
+                                const ThrowQuery& query, const std::string& source) {
+  ProposalResult out;
+  const HedgehogParams& P = hh.params();
+  const int n = model.dof(), nphi = P.nphi(), ng = P.ngamma();
+  const Eigen::Vector3d B = query.box.center;
+  const double rhoB = B.head<2>().norm(), rhoB2 = rhoB * rhoB, zB = B.z();
+  const double azB = std::atan2(B.y(), B.x());
+  const double j1sign = joint1_sign(model);
+  const double q1_min = model.limits.q_min[0], q1_max = model.limits.q_max[0];
+  const SpeedBound speed_bound(T, brt);
+  const double inf = std::numeric_limits<double>::infinity();
+
+  struct Item {
+    double key;    // margin (evaluated) or an upper bound of it
+    double d;      // horizontal distance E->B
+    double guess;  // BRT speed (evaluated)
+    double alpha;  // joint 1 rotation (evaluated)
+    std::uint32_t gi, cell;
+    bool raw;      // not evaluated yet
+  };
+  // "a after b" (std heap order: the top is the item nothing comes before)
+  auto after = [](const Item& a, const Item& b) {
+    if (a.key != b.key) return a.key < b.key;
+    if (a.raw != b.raw) return b.raw;
+    return a.gi > b.gi;
+  };
+  thread_local std::vector<Item> heap;  // reused on this thread (no allocation once warm)
+  heap.clear();
+  const double margin = mp.min_speed_margin;
+  for (const MatchTable::Usable& u : T.usable) {
+    const double disc = rhoB2 - u.r2s2;
+    if (disc < 0) continue;
+    const double d = u.mrc + std::sqrt(disc);
+    if (!(d > 1e-3)) continue;
+    double ub = inf;
+    if (speed_bound.use) {
+      const double lb = speed_bound(d, u.height - zB, u.ig);
+      if (lb > u.speed - margin) continue;  // too slow (tallied by the recount if it comes to that)
+      ub = u.speed - lb;
+    }
+    heap.push_back({ub, d, 0.0, 0.0, u.gi, u.cell, true});
+  }
+  std::make_heap(heap.begin(), heap.end(), after);
+
+  Eigen::VectorXd q(n), qd(n);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> Jv(3, n);
+  const Eigen::Vector3d base_now = current_base_pose(model, query);
+  int n_speed = 0, n_limit = 0, n_refine = 0;
+  while (!heap.empty() && static_cast<int>(out.candidates.size()) < mp.max_candidates) {
+    std::pop_heap(heap.begin(), heap.end(), after);
+    Item it = heap.back();
+    heap.pop_back();
+    const int k = static_cast<int>(it.gi - T.offset[it.cell]);
+    const HedgehogEntry& e = hh.cell(static_cast<int>(it.cell))[k];
+    if (it.raw) {
+      const int ig = static_cast<int>(it.cell) % ng, ip = (static_cast<int>(it.cell) / ng) % nphi;
+      if (!aim_joint1(T.q[static_cast<std::size_t>(it.gi) * n], j1sign, q1_min, q1_max, azB, e.azimuth, e.reach,
+                      it.d, T.sphi[ip], T.cphi[ip], &it.alpha)) {
+        ++n_limit;
+        continue;
+      }
+      if (!brt_speed(brt, mp, it.d, e.height - zB, P.gamma_at(ig), e.speed, &it.guess)) {
+        ++n_speed;
+        continue;
+      }
+      it.key = e.speed - it.guess;
+      it.raw = false;
+      heap.push_back(it);
+      std::push_heap(heap.begin(), heap.end(), after);
+      continue;
+    }
+    Pending pd{};
+    pd.margin = it.key, pd.cell = static_cast<int>(it.cell), pd.entry = k;
+    pd.alpha = it.alpha, pd.d = it.d, pd.guess = it.guess;
+    if (!close_table_entry(hh, T, model, flight, mp, B, pd, j1sign, base_now, source, q, qd, Jv,
+                           out.candidates))
+      ++n_refine;
+  }
+  if (!out.candidates.empty()) return out;
+
+  // Recount (no candidate: every heap entry was evaluated above): the entries the scan skipped.
+  int n_geom = 0, n_palm = 0, n_j7 = 0;
+  for (int c = 0; c < P.cells(); ++c) {
+    const int ig = c % ng, ip = (c / ng) % nphi;
+    const double sphi = T.sphi[ip], cphi = T.cphi[ip];
+    auto entries = hh.cell(c);
+    for (int k = 0; k < static_cast<int>(entries.size()); ++k) {
+      const HedgehogEntry& e = entries[k];
+      const std::size_t gi = T.offset[c] + k;
+      const double rho = e.reach;
+      const double disc = rhoB2 - rho * rho * sphi * sphi;
+      if (disc < 0) { ++n_geom; continue; }
+      const double d = -rho * cphi + std::sqrt(disc);
+      if (!(d > 1e-3)) { ++n_geom; continue; }
+      if (T.status[gi] == 1) { ++n_palm; continue; }
+      if (T.status[gi] == 2) { ++n_j7; continue; }
+      if (!(speed_bound.use && speed_bound(d, e.height - zB, ig) > e.speed - margin)) continue;  // in the heap
+      double alpha;
+      if (aim_joint1(T.q[gi * n], j1sign, q1_min, q1_max, azB, e.azimuth, rho, d, sphi, cphi, &alpha))
+        ++n_speed;
+      else
+        ++n_limit;
+    }
+  }
+  out.reason = no_candidate_reason(B, mp, n_geom, n_speed, n_limit, n_palm, n_j7, n_refine);
+  return out;
+}
+
+}  // namespace
+
+ProposalResult match(const Hedgehog& hh, const MatchTable& T, const RobotModel& model,
+                     const FlightModel& flight, const Brt* brt, const MatcherParams& mp,
+                     const ThrowQuery& query, const std::string& source) {
+  if (T.dof != model.dof() || static_cast<int>(T.offset.size()) != hh.params().cells() + 1)
+    throw Error("feasibility/hedgehog: match table was prepared for another hedgehog or robot");
+  if (!hh.joint1_equivariant())
+    throw Error("feasibility/hedgehog: joint 1 of robot '" + model.name +
+                "' does not rotate about the vertical base axis; aiming needs it");
+  if (mp.lazy && !model.base.present && T.sphi.size() == static_cast<std::size_t>(hh.params().nphi()))
+    return match_fixed_lazy(hh, T, model, flight, brt, mp, query, source);
+  return match_table_exact(hh, T, model, flight, brt, mp, query, source);
 }
 
 // The per-query form (every visited entry: forward kinematics, gripper rule, Jacobian and

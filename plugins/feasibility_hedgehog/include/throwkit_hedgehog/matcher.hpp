@@ -41,6 +41,11 @@ struct MatcherParams {
   double shoot_tolerance = 1e-6;  ///< [shoot_tolerance] landing distance tolerance of the speed refinement (m)
   double max_base_travel = 3.0;   ///< [max_base_travel] mobile base: largest base translation (m)
   bool precompute = true;         ///< [precompute] per-entry table at configure time (false: per query, the baseline)
+  /// [lazy] table form, fixed base: exact aim and BRT look-up only for entries whose speed-margin
+  /// upper bound (speed minus the BRT speed lower bound) can still reach the candidates handed
+  /// over, best bound first. false: every entry exactly, in table order (the reference the lazy
+  /// order is tested against; same candidates and reason).
+  bool lazy = true;
 };
 
 MatcherParams read_matcher_params(const YamlReader& reader);
@@ -68,6 +73,18 @@ struct MatchTable {
   double lb_dd = 0.01;          ///< m
   int lb_nd = 0, lb_nz = 0, lb_ng = 0;
   std::vector<float> speed_lb;  ///< [(iz * lb_ng + ig) * lb_nd + kd]
+  /// Fixed-base scan data: sin and cos of the cell yaw offset per phi index, and the usable
+  /// entries (status 0) in table order with their query-independent terms.
+  struct Usable {
+    double r2s2;    ///< rho^2 sin^2(phi) (m^2), as the aiming distance uses it
+    double mrc;     ///< -rho cos(phi) (m)
+    double height;  ///< tool height (m)
+    double speed;   ///< the entry's cell speed (m/s)
+    std::uint32_t gi, cell;
+    std::uint16_t ig;  ///< pitch index of the cell
+  };
+  std::vector<double> sphi, cphi;
+  std::vector<Usable> usable;
 };
 
 /// Builds the table (one forward kinematics + Jacobian + zonotope support per entry).
