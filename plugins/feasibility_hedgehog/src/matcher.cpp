@@ -305,7 +305,11 @@ struct SpeedBound {
     inv_dd = 1.0 / T.lb_dd;
   }
   double operator()(double d, double dz, int ig) const {
-    const double fz = (dz - zmin) / zstep;  // as Brt::required_speed computes it
+    return at((dz - zmin) / zstep, d, ig);  // fz as Brt::required_speed computes it
+  }
+  // The same at a z index fz that may differ from the look-up's by rounding (far below the 1e-7
+  // either side that takes both cells): a valid bound all the same.
+  double at(double fz, double d, int ig) const {
     if (!(fz >= 0 && fz <= T.lb_nz)) return -std::numeric_limits<double>::infinity();
     const int kd = static_cast<int>(d * inv_dd);
     if (kd < 0 || kd >= T.lb_nd) return -std::numeric_limits<double>::infinity();
@@ -523,35 +527,48 @@ ProposalResult match_fixed_lazy(const Hedgehog& hh, const MatchTable& T, const R
   const SpeedBound speed_bound(T, brt);
   const double inf = std::numeric_limits<double>::infinity();
 
+  // Heap items: the key (the margin when evaluated, else an upper bound of it), the order on
+  // equal keys (unevaluated first, then table index) and where the rest is: the usable entry
+  // (unevaluated; its distance is recomputed, the same bits) or the evaluation.
   struct Item {
-    double key;    // margin (evaluated) or an upper bound of it
-    double d;      // horizontal distance E->B
-    double guess;  // BRT speed (evaluated)
-    double alpha;  // joint 1 rotation (evaluated)
-    std::uint32_t gi, cell;
-    bool raw;      // not evaluated yet
+    double key;
+    std::uint32_t tie;  // evaluated << 31 | table index
+    std::uint32_t idx;  // into T.usable (unevaluated) or evals (evaluated)
+  };
+  struct Eval {
+    double d, guess, alpha;
+    std::uint32_t ui;
   };
   // "a after b" (std heap order: the top is the item nothing comes before)
-  auto after = [](const Item& a, const Item& b) {
-    if (a.key != b.key) return a.key < b.key;
-    if (a.raw != b.raw) return b.raw;
-    return a.gi > b.gi;
-  };
+  auto after = [](const Item& a, const Item& b) { return a.key != b.key ? a.key < b.key : a.tie > b.tie; };
+  constexpr std::uint32_t kEvaluated = 1u << 31;
+  if (T.offset.back() >= kEvaluated) throw Error("feasibility/hedgehog: match table too large for the lazy scan");
   thread_local std::vector<Item> heap;  // reused on this thread (no allocation once warm)
+  thread_local std::vector<Eval> evals;
   heap.clear();
+  evals.clear();
   const double margin = mp.min_speed_margin;
-  for (const MatchTable::Usable& u : T.usable) {
+  // z index of the bound as (height - z_B - z_min) / z_step, by a product (a valid bound, see at())
+  const double zq = zB + speed_bound.zmin, inv_zstep = 1.0 / speed_bound.zstep;
+  const MatchTable::Usable* usable = T.usable.data();
+  const std::uint32_t nu = static_cast<std::uint32_t>(T.usable.size());
+  auto distance = [&](const MatchTable::Usable& u, double* d) {
     const double disc = rhoB2 - u.r2s2;
-    if (disc < 0) continue;
-    const double d = u.mrc + std::sqrt(disc);
-    if (!(d > 1e-3)) continue;
+    if (disc < 0) return false;
+    *d = u.mrc + std::sqrt(disc);
+    return *d > 1e-3;
+  };
+  for (std::uint32_t ui = 0; ui < nu; ++ui) {
+    const MatchTable::Usable& u = usable[ui];
+    double d;
+    if (!distance(u, &d)) continue;
     double ub = inf;
     if (speed_bound.use) {
-      const double lb = speed_bound(d, u.height - zB, u.ig);
+      const double lb = speed_bound.at((u.height - zq) * inv_zstep, d, u.ig);
       if (lb > u.speed - margin) continue;  // too slow (tallied by the recount if it comes to that)
       ub = u.speed - lb;
     }
-    heap.push_back({ub, d, 0.0, 0.0, u.gi, u.cell, true});
+    heap.push_back({ub, u.gi, ui});
   }
   std::make_heap(heap.begin(), heap.end(), after);
 
@@ -561,30 +578,34 @@ ProposalResult match_fixed_lazy(const Hedgehog& hh, const MatchTable& T, const R
   int n_speed = 0, n_limit = 0, n_refine = 0;
   while (!heap.empty() && static_cast<int>(out.candidates.size()) < mp.max_candidates) {
     std::pop_heap(heap.begin(), heap.end(), after);
-    Item it = heap.back();
+    const Item it = heap.back();
     heap.pop_back();
-    const int k = static_cast<int>(it.gi - T.offset[it.cell]);
-    const HedgehogEntry& e = hh.cell(static_cast<int>(it.cell))[k];
-    if (it.raw) {
-      const int ig = static_cast<int>(it.cell) % ng, ip = (static_cast<int>(it.cell) / ng) % nphi;
-      if (!aim_joint1(T.q[static_cast<std::size_t>(it.gi) * n], j1sign, q1_min, q1_max, azB, e.azimuth, e.reach,
-                      it.d, T.sphi[ip], T.cphi[ip], &it.alpha)) {
+    if (!(it.tie & kEvaluated)) {
+      const MatchTable::Usable& u = usable[it.idx];
+      const HedgehogEntry& e = hh.cell(static_cast<int>(u.cell))[u.gi - T.offset[u.cell]];
+      const int ip = (static_cast<int>(u.cell) / ng) % nphi;
+      Eval ev;
+      ev.ui = it.idx;
+      distance(u, &ev.d);
+      if (!aim_joint1(T.q[static_cast<std::size_t>(u.gi) * n], j1sign, q1_min, q1_max, azB, e.azimuth, e.reach,
+                      ev.d, T.sphi[ip], T.cphi[ip], &ev.alpha)) {
         ++n_limit;
         continue;
       }
-      if (!brt_speed(brt, mp, it.d, e.height - zB, P.gamma_at(ig), e.speed, &it.guess)) {
+      if (!brt_speed(brt, mp, ev.d, e.height - zB, P.gamma_at(u.ig), e.speed, &ev.guess)) {
         ++n_speed;
         continue;
       }
-      it.key = e.speed - it.guess;
-      it.raw = false;
-      heap.push_back(it);
+      heap.push_back({e.speed - ev.guess, kEvaluated | u.gi, static_cast<std::uint32_t>(evals.size())});
+      evals.push_back(ev);
       std::push_heap(heap.begin(), heap.end(), after);
       continue;
     }
+    const Eval& ev = evals[it.idx];
+    const MatchTable::Usable& u = usable[ev.ui];
     Pending pd{};
-    pd.margin = it.key, pd.cell = static_cast<int>(it.cell), pd.entry = k;
-    pd.alpha = it.alpha, pd.d = it.d, pd.guess = it.guess;
+    pd.margin = it.key, pd.cell = static_cast<int>(u.cell), pd.entry = static_cast<int>(u.gi - T.offset[u.cell]);
+    pd.alpha = ev.alpha, pd.d = ev.d, pd.guess = ev.guess;
     if (!close_table_entry(hh, T, model, flight, mp, B, pd, j1sign, base_now, source, q, qd, Jv,
                            out.candidates))
       ++n_refine;
@@ -607,7 +628,8 @@ ProposalResult match_fixed_lazy(const Hedgehog& hh, const MatchTable& T, const R
       if (!(d > 1e-3)) { ++n_geom; continue; }
       if (T.status[gi] == 1) { ++n_palm; continue; }
       if (T.status[gi] == 2) { ++n_j7; continue; }
-      if (!(speed_bound.use && speed_bound(d, e.height - zB, ig) > e.speed - margin)) continue;  // in the heap
+      if (!(speed_bound.use && speed_bound.at((e.height - zq) * inv_zstep, d, ig) > e.speed - margin))
+        continue;  // in the heap
       double alpha;
       if (aim_joint1(T.q[gi * n], j1sign, q1_min, q1_max, azB, e.azimuth, rho, d, sphi, cphi, &alpha))
         ++n_speed;
