@@ -38,6 +38,123 @@ inline double pos(const JerkSegment& s, double t) {
 inline double vel(const JerkSegment& s, double t) { return s.v0 + t * (s.a0 + 0.5 * s.j * t); }
 inline double acc(const JerkSegment& s, double t) { return s.a0 + s.j * t; }
 
+// Exact ranges of position, velocity and acceleration of one constant-jerk segment over local
+// times [ta, tb]: the ends plus the interior roots of v (position) and a (velocity).
+void segment_ranges(const JerkSegment& s, double ta, double tb, double r[6]) {
+  double p[4] = {ta, tb, ta, ta};
+  const double qa = 0.5 * s.j, qb = s.a0, qc = s.v0;
+  if (qa != 0) {
+    const double disc = qb * qb - 4 * qa * qc;
+    if (disc >= 0) {
+      const double sq = std::sqrt(disc);
+      p[2] = std::clamp((-qb - sq) / (2 * qa), ta, tb);
+      p[3] = std::clamp((-qb + sq) / (2 * qa), ta, tb);
+    }
+  } else if (qb != 0) {
+    p[2] = std::clamp(-qc / qb, ta, tb);
+  }
+  r[0] = r[1] = pos(s, ta);
+  for (double t : p) r[0] = std::min(r[0], pos(s, t)), r[1] = std::max(r[1], pos(s, t));
+  double vt[3] = {ta, tb, ta};
+  if (s.j != 0) vt[2] = std::clamp(-s.a0 / s.j, ta, tb);
+  r[2] = r[3] = vel(s, ta);
+  for (double t : vt) r[2] = std::min(r[2], vel(s, t)), r[3] = std::max(r[3], vel(s, t));
+  r[4] = std::min(acc(s, ta), acc(s, tb));
+  r[5] = std::max(acc(s, ta), acc(s, tb));
+}
+
+// Is the tool speed within the cap for all joint speeds in [vlo, vhi]? (The prefilter bound of
+// verify(): |v| <= sum_i reach_i |qd_i| + |base velocity|.)
+bool cart_clear(const RobotModel& model, const Eigen::VectorXd& reach, const Eigen::Ref<const Eigen::VectorXd>& vlo,
+                   const Eigen::Ref<const Eigen::VectorXd>& vhi, int n, const VerifyOptions& opt) {
+  if (!opt.cartesian_prefilter) return false;
+  const int na = model.dof();
+  double bound = 0;
+  for (int i = 0; i < na; ++i) bound += reach[i] * std::max(std::abs(vlo[i]), std::abs(vhi[i]));
+  if (n == na + 2)
+    bound += std::hypot(std::max(std::abs(vlo[na]), std::abs(vhi[na])), std::max(std::abs(vlo[na + 1]), std::abs(vhi[na + 1])));
+  return bound * (1 + 1e-12) + 1e-12 <= model.cartesian.max_speed + opt.tolerance;
+}
+
+// Marks samples that need no torque (bit 0) or Cartesian (bit 1) evaluation: between two
+// consecutive segment boundaries of all DoFs every DoF is one cubic, so its exact ranges are
+// known; the torque's interval enclosure (torque_enclosure) within the limits, or the Cartesian
+// bound sum_i reach_i max |qd_i| (+ base speed) within the cap, clears every sample of the span.
+// Spans that do not clear are halved down to kMinSamples samples; what is left is sampled as
+// before, so the verdict and the violation found are those of evaluating every sample.
+void clear_spans(const Trajectory& traj, const RobotModel& model, const VerifyOptions& opt, double t_end,
+                 double c_end, bool torque, bool cart, const Eigen::VectorXd& reach,
+                 const std::vector<double>& times, std::vector<unsigned char>& need) {
+  const int n = traj.dofs(), na = model.dof();
+  constexpr double kMinSamples = 6, kMaxSpan = 0.06;  // s
+  thread_local std::vector<double> bounds;
+  bounds.clear();
+  for (int i = 0; i < n; ++i)
+    for (const auto& sg : traj.segments(i))
+      if (sg.t0 < t_end) bounds.push_back(sg.t0);
+  bounds.push_back(t_end);
+  std::sort(bounds.begin(), bounds.end());
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 32, 1> lo(n), hi(n), vlo(n), vhi(n), alo(n), ahi(n);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 32, 1> tlo(na), thi(na);
+  std::vector<size_t> cursor(static_cast<size_t>(n), 0);
+  size_t first = 0;  // first sample not before the current span
+  auto clear = [&](double ta, double tb, unsigned char bit) {
+    for (size_t k = first; k < times.size() && times[k] <= tb; ++k)
+      if (times[k] >= ta) need[k] &= static_cast<unsigned char>(~bit);
+  };
+  // One span within a single segment of every DoF; bits still to clear.
+  auto span = [&](auto& self, double ta, double tb, unsigned char bits) -> void {
+    for (int i = 0; i < n; ++i) {
+      const auto& segs = traj.segments(i);
+      const JerkSegment& sg = segs[cursor[static_cast<size_t>(i)]];
+      double r[6];
+      segment_ranges(sg, std::max(0.0, ta - sg.t0), std::min(sg.duration, tb - sg.t0), r);
+      lo[i] = r[0], hi[i] = r[1], vlo[i] = r[2], vhi[i] = r[3], alo[i] = r[4], ahi[i] = r[5];
+    }
+    unsigned char left = bits;
+    if ((bits & 2) && cart_clear(model, reach, vlo, vhi, n, opt) && tb <= c_end + 1e-12) {
+      clear(ta, tb, 2);
+      left &= static_cast<unsigned char>(~2u);
+    } else if ((bits & 2) && ta > c_end) {
+      left &= static_cast<unsigned char>(~2u);  // no Cartesian check there anyway
+    }
+    if ((bits & 1) && torque_enclosure(model, lo.head(na), hi.head(na), vlo.head(na), vhi.head(na), alo.head(na),
+                                       ahi.head(na), tlo, thi, opt.payload_mass)) {
+      bool ok = true;
+      for (int i = 0; i < na && ok; ++i) {
+        const double L = model.limits.tau_max[i] + opt.torque_tolerance;
+        ok = thi[i] <= L && tlo[i] >= -L;
+      }
+      if (ok) {
+        clear(ta, tb, 1);
+        left &= static_cast<unsigned char>(~1u);
+      }
+    }
+    if (left && tb - ta >= 2 * kMinSamples * opt.dt) {
+      const double tm = 0.5 * (ta + tb);
+      self(self, ta, tm, left);
+      self(self, tm, tb, left);
+    }
+  };
+  unsigned char bits = static_cast<unsigned char>((torque ? 1 : 0) | (cart ? 2 : 0));
+  double prev = 0;
+  for (double b : bounds) {
+    if (b <= prev) continue;
+    const double ta = prev, tb = b;
+    prev = b;
+    for (int i = 0; i < n; ++i) {  // the segment of DoF i that contains (ta, tb)
+      const auto& segs = traj.segments(i);
+      size_t& c = cursor[static_cast<size_t>(i)];
+      while (c + 1 < segs.size() && segs[c + 1].t0 <= ta) ++c;
+    }
+    while (first < times.size() && times[first] < ta) ++first;
+    if (tb - ta < kMinSamples * opt.dt) continue;  // too few samples to be worth it
+    const int pieces = static_cast<int>(std::ceil((tb - ta) / kMaxSpan));
+    for (int p = 0; p < pieces; ++p)
+      span(span, ta + (tb - ta) * p / pieces, p + 1 == pieces ? tb : ta + (tb - ta) * (p + 1) / pieces, bits);
+  }
+}
+
 }  // namespace
 
 std::optional<Violation> verify_kinematics(const Trajectory& traj, const KinematicLimits& limits,
@@ -167,10 +284,15 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
       }
     }
     const double cart_skip = opt.cartesian_prefilter ? model.cartesian.max_speed + opt.tolerance : -1.0;
+    // Spans proven clear: per sample, whether torque / Cartesian speed need evaluating there.
+    thread_local std::vector<unsigned char> need;  // bit 0: torque, bit 1: Cartesian
+    need.assign(times.size(), 3);
     // One sample: torque, then Cartesian speed; offers what it finds.
-    auto at = [&](double t) {
+    auto at = [&](size_t k) {
+      if (!need[k]) return;
+      const double t = times[k];
       traj.sample(t, q, qd, qdd);
-      if (torque) {
+      if (torque && (need[k] & 1)) {
         inverse_dynamics(model, ws, q.head(na), qd.head(na), qdd.head(na), tau, opt.payload_mass);
         for (int i = 0; i < na; ++i) {
           const double lim_i = model.limits.tau_max[i];
@@ -180,7 +302,7 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
           }
         }
       }
-      if (cart && t <= c_end) {
+      if (cart && t <= c_end && (need[k] & 2)) {
         double bound = 0;
         for (int i = 0; i < na; ++i) bound += reach[i] * std::abs(qd[i]);
         if (n == na + 2) bound += qd.tail<2>().norm();
@@ -193,18 +315,23 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
           e.offer("cartesian_speed", -1, t, sp, model.cartesian.max_speed);
       }
     };
+    auto clear = [&] {
+      if (opt.interval_bounds) clear_spans(traj, model, opt, t_end, c_end, torque, cart, reach, times, need);
+    };
     if (opt.earliest) {
-      for (double t : times) {
-        if (e.v && t > e.v->time) break;
-        at(t);
+      clear();
+      for (size_t k = 0; k < times.size(); ++k) {
+        if (e.v && times[k] > e.v->time) break;
+        at(k);
       }
     } else {
       // Any violation will do: every stride-th sample first (a violation lasting a few samples
       // shows up there), then the rest; the same samples in all, so the same verdict.
       const size_t stride = static_cast<size_t>(std::max(1, opt.coarse_stride));
-      for (size_t k = 0; k < times.size() && !e.v; k += stride) at(times[k]);
+      for (size_t k = 0; k < times.size() && !e.v; k += stride) at(k);
+      if (!e.v) clear();  // after the coarse pass: a failing trajectory rarely gets this far
       for (size_t k = 0; k < times.size() && !e.v; ++k)
-        if (k % stride != 0) at(times[k]);
+        if (k % stride != 0) at(k);
     }
   }
   return e.v;

@@ -276,6 +276,7 @@ TEST(VerifierPanda, CartesianPrefilterSameOutcome) {
     VerifyOptions fast, plain;
     fast.payload_mass = plain.payload_mass = 0.06;
     plain.cartesian_prefilter = false;
+    plain.interval_bounds = false;
     const auto a = verify(t, m, fast), c = verify(t, m, plain);
     ASSERT_EQ(a.has_value(), c.has_value()) << "trial " << trial;
     if (!a) {
@@ -290,4 +291,100 @@ TEST(VerifierPanda, CartesianPrefilterSameOutcome) {
   }
   std::printf("cartesian_speed first: %d, no violation: %d of 300\n", cart, none);
   EXPECT_GT(cart, 0);
+}
+
+// torque_enclosure against point RNEA: for seeded random boxes of (q, qd, qdd) around random
+// configurations, every corner and 300 random points of the box give torques inside the
+// enclosure; a box of zero width reproduces the point RNEA.
+TEST(TorqueEnclosure, ContainsEveryPointOfRandomBoxes) {
+  const RobotModel& m = panda();
+  RobotWorkspace ws(m);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  Eigen::VectorXd lo(7), hi(7), vlo(7), vhi(7), alo(7), ahi(7), tlo(7), thi(7), q(7), qd(7), qdd(7), tau(7);
+  double rel_width = 0;
+  for (int box = 0; box < 200; ++box) {
+    const double wq = 0.3 * u(rng), wv = 1.0 * u(rng), wa = 5.0 * u(rng);
+    for (int i = 0; i < 7; ++i) {
+      const double c = m.limits.q_min[i] + (m.limits.q_max[i] - m.limits.q_min[i]) * u(rng);
+      lo[i] = c - wq * u(rng), hi[i] = c + wq * u(rng);
+      const double v = (2 * u(rng) - 1) * m.limits.qd_max[i];
+      vlo[i] = v - wv * u(rng), vhi[i] = v + wv * u(rng);
+      const double a = (2 * u(rng) - 1) * m.limits.qdd_max[i];
+      alo[i] = a - wa * u(rng), ahi[i] = a + wa * u(rng);
+    }
+    ASSERT_TRUE(torque_enclosure(m, lo, hi, vlo, vhi, alo, ahi, tlo, thi, 0.06));
+    for (int k = 0; k < 300 + 128; ++k) {
+      for (int i = 0; i < 7; ++i) {
+        if (k < 128) {  // corners (q, qd, qdd of each joint at one end, patterned)
+          const int bit = (k >> (i % 7)) & 1;
+          q[i] = bit ? hi[i] : lo[i], qd[i] = bit ? vlo[i] : vhi[i], qdd[i] = ((k + i) & 1) ? ahi[i] : alo[i];
+        } else {
+          q[i] = lo[i] + (hi[i] - lo[i]) * u(rng);
+          qd[i] = vlo[i] + (vhi[i] - vlo[i]) * u(rng);
+          qdd[i] = alo[i] + (ahi[i] - alo[i]) * u(rng);
+        }
+      }
+      inverse_dynamics(m, ws, q, qd, qdd, tau, 0.06);
+      for (int i = 0; i < 7; ++i)
+        ASSERT_TRUE(tau[i] >= tlo[i] && tau[i] <= thi[i])
+            << "box " << box << " point " << k << " joint " << i << ": tau " << tau[i] << " outside ["
+            << tlo[i] << ", " << thi[i] << "]";
+    }
+    for (int i = 0; i < 7; ++i) rel_width += (thi[i] - tlo[i]) / m.limits.tau_max[i] / 1400;
+  }
+  std::printf("mean enclosure width: %.3f of the torque limit\n", rel_width);
+  // zero width: the point value (to rounding)
+  for (int i = 0; i < 7; ++i) q[i] = kReady[i], qd[i] = 0.3 * (i - 3), qdd[i] = 1.0 + i;
+  ASSERT_TRUE(torque_enclosure(m, q, q, qd, qd, qdd, qdd, tlo, thi, 0.06));
+  inverse_dynamics(m, ws, q, qd, qdd, tau, 0.06);
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_NEAR(tlo[i], tau[i], 1e-7) << "joint " << i;
+    EXPECT_NEAR(thi[i], tau[i], 1e-7) << "joint " << i;
+  }
+  // what it cannot do, it says
+  Eigen::VectorXd wide = hi;
+  wide[2] = lo[2] + 1.5;
+  EXPECT_FALSE(torque_enclosure(m, lo, wide, vlo, vhi, alo, ahi, tlo, thi, 0.06));
+}
+
+// Span clearing (interval_bounds) skips samples; it must not change what the verifier reports.
+// Random constant-jerk motions with the torque limits scaled down (so that torque violations
+// occur, first or after a Cartesian one), earliest and first-found modes, against the reference
+// that evaluates every sample.
+TEST(VerifierPanda, IntervalBoundsSameOutcome) {
+  RobotModel m = panda();
+  const Eigen::VectorXd tau_max = m.limits.tau_max;
+  std::mt19937 rng(4242);
+  std::uniform_real_distribution<double> J(-12.0, 12.0), A(-2.0, 2.0), D(0.05, 0.25), S(0.2, 0.4);
+  int counts[3] = {0, 0, 0};  // torque first, other first, none
+  for (int trial = 0; trial < 300; ++trial) {
+    m.limits.tau_max = S(rng) * tau_max;  // per trial, so that some pass and some fail
+    Builder b(kReady, 0.8);
+    for (int i = 0; i < 7; ++i) {
+      std::vector<Piece> ps;
+      for (int k = 0; k < 3; ++k) ps.push_back({J(rng), D(rng)});
+      b.joint(i, {kReady[i], 0, A(rng)}, ps);
+    }
+    const Trajectory t = b.make();
+    VerifyOptions fast, plain;
+    fast.payload_mass = plain.payload_mass = 0.06;
+    plain.interval_bounds = false;
+    const auto a = verify(t, m, fast), c = verify(t, m, plain);
+    ASSERT_EQ(a.has_value(), c.has_value()) << "trial " << trial;
+    fast.earliest = plain.earliest = false;
+    EXPECT_EQ(verify(t, m, fast).has_value(), c.has_value()) << "trial " << trial << " (first found)";
+    if (!a) {
+      ++counts[2];
+      continue;
+    }
+    EXPECT_EQ(a->quantity, c->quantity) << "trial " << trial;
+    EXPECT_EQ(a->dof, c->dof) << "trial " << trial;
+    EXPECT_EQ(a->time, c->time) << "trial " << trial;
+    EXPECT_EQ(a->value, c->value) << "trial " << trial;
+    ++counts[a->quantity == "torque" ? 0 : 1];
+  }
+  std::printf("torque first: %d, other first: %d, no violation: %d of 300\n", counts[0], counts[1], counts[2]);
+  EXPECT_GT(counts[0], 20);
+  EXPECT_GT(counts[2], 20);
 }

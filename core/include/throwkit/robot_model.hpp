@@ -118,6 +118,19 @@ void inverse_dynamics(const RobotModel& model, RobotWorkspace& ws,
                       const Eigen::Ref<const Eigen::VectorXd>& qdd, Eigen::Ref<Eigen::VectorXd> tau,
                       double payload_mass = 0.0);
 
+/// Interval inverse dynamics: bounds [tau_lo, tau_hi] that contain inverse_dynamics() of every
+/// (q, qd, qdd) with each entry in its [lo, hi] box (interval arithmetic over the same RNEA;
+/// conservative). Returns false, and computes nothing, when it cannot: a joint axis not along
+/// +-x, +-y or +-z of its frame, a q interval wider than 1 rad, or sizes that do not match.
+/// Allocation-free.
+bool torque_enclosure(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q_lo,
+                      const Eigen::Ref<const Eigen::VectorXd>& q_hi,
+                      const Eigen::Ref<const Eigen::VectorXd>& qd_lo,
+                      const Eigen::Ref<const Eigen::VectorXd>& qd_hi,
+                      const Eigen::Ref<const Eigen::VectorXd>& qdd_lo,
+                      const Eigen::Ref<const Eigen::VectorXd>& qdd_hi, Eigen::Ref<Eigen::VectorXd> tau_lo,
+                      Eigen::Ref<Eigen::VectorXd> tau_hi, double payload_mass = 0.0);
+
 /// Throws throwkit::Error if q (arm part) is outside the position limits or not finite.
 void check_joint_positions(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q,
                            const std::string& what);

@@ -29,6 +29,11 @@ struct VerifyOptions {
   /// samples are visited every `coarse_stride`-th first, so a failing trajectory is usually
   /// rejected after a fraction of them). The planner, which only needs the verdict, uses false.
   bool earliest = true;
+  /// Skip samples in spans proven clear: between segment boundaries the joint ranges are exact,
+  /// and the interval enclosure of the torque (torque_enclosure) or the Cartesian prefilter bound
+  /// within the limits clears the whole span. Same verdict and violation as evaluating every
+  /// sample (false: the reference that does).
+  bool interval_bounds = true;
   int coarse_stride = 8;
 };
 
