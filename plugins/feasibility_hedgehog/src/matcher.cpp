@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -510,6 +511,8 @@ ProposalResult match_table_exact(const Hedgehog& hh, const MatchTable& T, const 
 // unevaluated entry popped gets the exact aim and BRT look-up and goes back with its margin; an
 // evaluated entry popped has no remaining entry that can beat it (every bound left is lower, or
 // equal with a larger index), so it is the next of the exact form's sorted list and is closed.
+// The scanned entries wait in key buckets; a bucket enters the heap only when its largest key can
+// reach the heap's top.
 // The closes, and so the candidates, are the exact form's, in its order. The no-candidate reason's
 // tallies need every entry: only then (the heap ran empty) a recount adds the entries the scan
 // skipped, with the exact form's test order.
@@ -543,8 +546,9 @@ ProposalResult match_fixed_lazy(const Hedgehog& hh, const MatchTable& T, const R
   auto after = [](const Item& a, const Item& b) { return a.key != b.key ? a.key < b.key : a.tie > b.tie; };
   constexpr std::uint32_t kEvaluated = 1u << 31;
   if (T.offset.back() >= kEvaluated) throw Error("feasibility/hedgehog: match table too large for the lazy scan");
-  thread_local std::vector<Item> heap;  // reused on this thread (no allocation once warm)
+  thread_local std::vector<Item> scanned, heap;  // reused on this thread (no allocation once warm)
   thread_local std::vector<Eval> evals;
+  scanned.clear();
   heap.clear();
   evals.clear();
   const double margin = mp.min_speed_margin;
@@ -568,15 +572,57 @@ ProposalResult match_fixed_lazy(const Hedgehog& hh, const MatchTable& T, const R
       if (lb > u.speed - margin) continue;  // too slow (tallied by the recount if it comes to that)
       ub = u.speed - lb;
     }
-    heap.push_back({ub, u.gi, ui});
+    scanned.push_back({ub, u.gi, ui});
   }
-  std::make_heap(heap.begin(), heap.end(), after);
+  // Buckets by key (a counting sort; bucket index non-decreasing in the key, so an entry of a
+  // lower bucket has a smaller key than every entry of a higher one; infinite keys on top). The
+  // heap takes a bucket only once its largest key can reach the heap's top: most scanned entries
+  // never enter it.
+  constexpr int kBuckets = 128;
+  thread_local std::vector<Item> sorted;
+  sorted.resize(scanned.size());
+  std::array<std::uint32_t, kBuckets + 2> bstart{};
+  std::array<double, kBuckets + 1> bmax;
+  bmax.fill(-inf);
+  double kmin = inf, kmax = -inf;
+  for (const Item& it : scanned)
+    if (it.key < inf) kmin = std::min(kmin, it.key), kmax = std::max(kmax, it.key);
+  const double scale = kmax > kmin ? kBuckets / (kmax - kmin) : 0.0;
+  auto bucket = [&](double key) {
+    if (!(key < inf)) return kBuckets;
+    return std::min(kBuckets - 1, static_cast<int>((key - kmin) * scale));
+  };
+  for (const Item& it : scanned) {
+    const int b = bucket(it.key);
+    ++bstart[b + 1];
+    bmax[b] = std::max(bmax[b], it.key);
+  }
+  for (int b = 0; b <= kBuckets; ++b) bstart[b + 1] += bstart[b];
+  {
+    std::array<std::uint32_t, kBuckets + 1> fill;
+    std::copy(bstart.begin(), bstart.end() - 1, fill.begin());
+    for (const Item& it : scanned) sorted[fill[bucket(it.key)]++] = it;
+  }
+  int next = kBuckets;  // highest bucket not in the heap yet
+  auto refill = [&] {
+    while (next >= 0) {
+      if (bstart[next] == bstart[next + 1]) { --next; continue; }
+      if (!heap.empty() && bmax[next] < heap.front().key) break;  // the top beats all of it
+      for (std::uint32_t i = bstart[next]; i < bstart[next + 1]; ++i) {
+        heap.push_back(sorted[i]);
+        std::push_heap(heap.begin(), heap.end(), after);
+      }
+      --next;
+    }
+  };
 
   Eigen::VectorXd q(n), qd(n);
   Eigen::Matrix<double, 3, Eigen::Dynamic> Jv(3, n);
   const Eigen::Vector3d base_now = current_base_pose(model, query);
   int n_speed = 0, n_limit = 0, n_refine = 0;
-  while (!heap.empty() && static_cast<int>(out.candidates.size()) < mp.max_candidates) {
+  while (static_cast<int>(out.candidates.size()) < mp.max_candidates) {
+    refill();
+    if (heap.empty()) break;
     std::pop_heap(heap.begin(), heap.end(), after);
     const Item it = heap.back();
     heap.pop_back();
