@@ -3,6 +3,15 @@
 // (phi_gamma_velos_naive.npy of [MT], fact sheet section 5).
 //
 //   bench_hedgehog [--samples N] [--repeats R] [--lp-samples M] [--reference FILE]
+//
+// Matching (proposals) per query instead, with a config's robot, BRT and cached hedgehog (default
+// builder parameters), over the plan bench's D4.5 experiment range (0.6-1.3 m from the base,
+// -0.3 to -0.05 m, any azimuth; 200 seeded targets): thread CPU time of the lazy table form (the
+// plugin's default), the table form in table order (MatcherParams::lazy = false, the form before
+// the lazy one) and the per-query form (match_direct, one pass), median and p99, ratios in the
+// same run; and whether lazy and table order agree bit for bit.
+//
+//   bench_hedgehog --match configs/panda_ball.yaml [--repeats R]
 #include <glpk.h>
 #include <sys/resource.h>
 
@@ -15,8 +24,16 @@
 #include <string>
 #include <vector>
 
+#include <ctime>
+#include <random>
+
+#include "throwkit/config.hpp"
+#include "throwkit/error.hpp"
+#include "throwkit/flight_model.hpp"
 #include "throwkit/robot_model.hpp"
+#include "throwkit/setup.hpp"
 #include "throwkit_hedgehog/hedgehog.hpp"
+#include "throwkit_hedgehog/matcher.hpp"
 #include "throwkit_hedgehog/zonotope.hpp"
 
 using namespace throwkit;
@@ -68,9 +85,93 @@ double pct(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
 }
 
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+bool same_bits(const ProposalResult& a, const ProposalResult& b) {
+  if (a.reason != b.reason || a.candidates.size() != b.candidates.size()) return false;
+  for (size_t k = 0; k < a.candidates.size(); ++k) {
+    const ThrowCandidate &x = a.candidates[k], &y = b.candidates[k];
+    if (x.q != y.q || x.qd != y.qd || x.release_position != y.release_position ||
+        x.release_velocity != y.release_velocity || x.predicted_landing != y.predicted_landing ||
+        x.speed_margin != y.speed_margin || x.phi != y.phi || x.gamma != y.gamma)
+      return false;
+  }
+  return true;
+}
+
+int bench_match(const std::string& config, int repeats) {
+  auto setup = make_setup(load_config(config), SetupOptions{.load_feasibility = false, .progress = false});
+  const RobotModel& m = setup->robot;
+  if (!setup->brt) throw Error("bench_hedgehog --match " + config + ": the config builds no BRT");
+  auto hh = build_or_load_hedgehog(m, HedgehogParams{}, setup->config.cache_dir, true);
+  MatcherParams lazy, ordered;
+  ordered.lazy = false;
+  auto table = prepare_match(*hh, m, lazy, setup->brt.get());
+  std::mt19937 rng(1);  // the plan bench's targets
+  std::uniform_real_distribution<double> dist(0.6, 1.3), height(-0.3, -0.05), az(-M_PI, M_PI);
+  std::vector<ThrowQuery> queries;
+  for (int i = 0; i < 200; ++i) {
+    const double r = dist(rng), th = az(rng);
+    ThrowQuery q;
+    q.box.center = Eigen::Vector3d(r * std::cos(th), r * std::sin(th), height(rng));
+    q.current = JointState::zeros(m.total_dof());
+    queries.push_back(q);
+  }
+  std::vector<double> t_lazy, t_ordered, t_direct;
+  int differ = 0, with_candidates = 0;
+  for (int rep = 0; rep < repeats; ++rep)
+    for (const ThrowQuery& q : queries) {  // interleaved: the forms see the same machine load
+      double t0 = thread_cpu_ms();
+      ProposalResult a = match(*hh, *table, m, *setup->flight, setup->brt.get(), lazy, q, "bench");
+      double t1 = thread_cpu_ms();
+      ProposalResult b = match(*hh, *table, m, *setup->flight, setup->brt.get(), ordered, q, "bench");
+      double t2 = thread_cpu_ms();
+      t_lazy.push_back(t1 - t0);
+      t_ordered.push_back(t2 - t1);
+      if (rep == 0) {
+        differ += !same_bits(a, b);
+        with_candidates += !a.candidates.empty();
+        const double t3 = thread_cpu_ms();
+        match_direct(*hh, m, *setup->flight, setup->brt.get(), lazy, q, "bench");
+        t_direct.push_back(thread_cpu_ms() - t3);
+      }
+    }
+  std::printf("matching per query, %s, %zu entries, 200 targets (%d with candidates), thread CPU ms:\n",
+              config.c_str(), table->status.size(), with_candidates);
+  std::printf("  lazy (default)       median %.4f  p99 %.4f  (%d passes)\n", median(t_lazy), pct(t_lazy, 0.99),
+              repeats);
+  std::printf("  table order          median %.4f  p99 %.4f  (%d passes)  lazy speed-up %.2fx median, %.2fx p99\n",
+              median(t_ordered), pct(t_ordered, 0.99), repeats, median(t_ordered) / median(t_lazy),
+              pct(t_ordered, 0.99) / pct(t_lazy, 0.99));
+  std::printf("  per query (direct)   median %.4f  p99 %.4f  (1 pass)   lazy speed-up %.1fx median\n",
+              median(t_direct), pct(t_direct, 0.99), median(t_direct) / median(t_lazy));
+  std::printf("  lazy vs table order: %d of 200 targets differ (candidates or reason, bit for bit)\n", differ);
+  return differ == 0 ? 0 : 3;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--match") {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "--match needs a config file\n");
+        return 1;
+      }
+      int repeats = 5;
+      for (int j = 1; j + 1 < argc; ++j)
+        if (std::string(argv[j]) == "--repeats") repeats = std::stoi(argv[j + 1]);
+      try {
+        return bench_match(argv[i + 1], repeats);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_hedgehog: %s\n", e.what());
+        return 1;
+      }
+    }
   int samples = 1000000, repeats = 3, lp_samples = 300;
   std::string reference = THROWKIT_SOURCE_DIR "/../shared/reference/mobile-throwing/phi_gamma_velos_naive.npy";
   for (int i = 1; i + 1 < argc; i += 2) {

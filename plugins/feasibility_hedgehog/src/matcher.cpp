@@ -310,7 +310,7 @@ struct SpeedBound {
   }
   // The same at a z index fz that may differ from the look-up's by rounding (far below the 1e-7
   // either side that takes both cells): a valid bound all the same.
-  double at(double fz, double d, int ig) const {
+  [[gnu::always_inline]] double at(double fz, double d, int ig) const {
     if (!(fz >= 0 && fz <= T.lb_nz)) return -std::numeric_limits<double>::infinity();
     const int kd = static_cast<int>(d * inv_dd);
     if (kd < 0 || kd >= T.lb_nd) return -std::numeric_limits<double>::infinity();
