@@ -76,6 +76,44 @@ bool cart_clear(const RobotModel& model, const Eigen::VectorXd& reach, const Eig
   return bound * (1 + 1e-12) + 1e-12 <= model.cartesian.max_speed + opt.tolerance;
 }
 
+// The same question, tighter, from the Jacobian at the box centre q_c: for q in the box (half
+// widths hq) and qd in [vlo, vhi] (centre vc, half widths hv),
+//   |J(q) qd| <= |J(q_c) vc| + sum_i |J_i(q_c)| hv_i + sum_k hq_k D_k,
+// where D_k bounds |d(J(q) qd)/dq_k| anywhere: joint k turns the columns distal to it
+// (|d J_i / d q_k| <= |J_i| <= reach_i for i > k) and moves the tool point under the columns
+// proximal to it (<= reach_k for i <= k), so D_k = sum_{i>k} reach_i max|qd_i| +
+// reach_k sum_{i<=k} max|qd_i|. Base translation adds its speed bound.
+bool cart_clear_jacobian(const RobotModel& model, RobotWorkspace& ws, const Eigen::VectorXd& reach,
+                         const Eigen::Ref<const Eigen::VectorXd>& lo, const Eigen::Ref<const Eigen::VectorXd>& hi,
+                         const Eigen::Ref<const Eigen::VectorXd>& vlo, const Eigen::Ref<const Eigen::VectorXd>& vhi,
+                         int n, const VerifyOptions& opt) {
+  if (!opt.cartesian_prefilter) return false;
+  const int na = model.dof();
+  constexpr int kMax = 16;
+  if (na > kMax) return false;
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1> qc(na), vc(na), vmax(na);
+  for (int i = 0; i < na; ++i) {
+    qc[i] = 0.5 * (lo[i] + hi[i]);
+    vc[i] = 0.5 * (vlo[i] + vhi[i]);
+    vmax[i] = std::max(std::abs(vlo[i]), std::abs(vhi[i]));
+  }
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMax> J(6, na);
+  jacobian(model, ws, qc, J);
+  double bound = (J.topRows<3>() * vc).norm();
+  double proximal = 0;  // sum_{i<=k} max|qd_i|
+  double distal = 0;    // sum_{i>k} reach_i max|qd_i|
+  for (int i = 0; i < na; ++i) distal += reach[i] * vmax[i];
+  for (int k = 0; k < na; ++k) {
+    bound += J.block<3, 1>(0, k).norm() * 0.5 * (vhi[k] - vlo[k]);
+    proximal += vmax[k];
+    distal -= reach[k] * vmax[k];
+    bound += 0.5 * (hi[k] - lo[k]) * (std::max(distal, 0.0) + reach[k] * proximal);
+  }
+  if (n == na + 2)
+    bound += std::hypot(std::max(std::abs(vlo[na]), std::abs(vhi[na])), std::max(std::abs(vlo[na + 1]), std::abs(vhi[na + 1])));
+  return bound * (1 + 1e-9) + 1e-12 <= model.cartesian.max_speed + opt.tolerance;
+}
+
 // Marks samples that need no torque (bit 0) or Cartesian (bit 1) evaluation: between two
 // consecutive segment boundaries of all DoFs every DoF is one cubic, so its exact ranges are
 // known; the torque's interval enclosure (torque_enclosure) within the limits, or the Cartesian
@@ -84,7 +122,7 @@ bool cart_clear(const RobotModel& model, const Eigen::VectorXd& reach, const Eig
 // before, so the verdict and the violation found are those of evaluating every sample.
 void clear_spans(const Trajectory& traj, const RobotModel& model, const VerifyOptions& opt, double t_end,
                  double c_end, bool torque, bool cart, const Eigen::VectorXd& reach,
-                 const std::vector<double>& times, std::vector<unsigned char>& need) {
+                 const std::vector<double>& times, std::vector<unsigned char>& need, RobotWorkspace& ws) {
   const int n = traj.dofs(), na = model.dof();
   constexpr double kMinSamples = 6, kMaxSpan = 0.06;  // s
   thread_local std::vector<double> bounds;
@@ -112,7 +150,8 @@ void clear_spans(const Trajectory& traj, const RobotModel& model, const VerifyOp
       lo[i] = r[0], hi[i] = r[1], vlo[i] = r[2], vhi[i] = r[3], alo[i] = r[4], ahi[i] = r[5];
     }
     unsigned char left = bits;
-    if ((bits & 2) && cart_clear(model, reach, vlo, vhi, n, opt) && tb <= c_end + 1e-12) {
+    if ((bits & 2) && tb <= c_end + 1e-12 &&
+        (cart_clear(model, reach, vlo, vhi, n, opt) || cart_clear_jacobian(model, ws, reach, lo, hi, vlo, vhi, n, opt))) {
       clear(ta, tb, 2);
       left &= static_cast<unsigned char>(~2u);
     } else if ((bits & 2) && ta > c_end) {
@@ -288,11 +327,12 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
     thread_local std::vector<unsigned char> need;  // bit 0: torque, bit 1: Cartesian
     need.assign(times.size(), 3);
     // One sample: torque, then Cartesian speed; offers what it finds.
-    auto at = [&](size_t k) {
-      if (!need[k]) return;
+    auto at = [&](size_t k, unsigned char mask) {
+      const unsigned char bits = need[k] & mask;
+      if (!bits) return;
       const double t = times[k];
       traj.sample(t, q, qd, qdd);
-      if (torque && (need[k] & 1)) {
+      if (torque && (bits & 1)) {
         inverse_dynamics(model, ws, q.head(na), qd.head(na), qdd.head(na), tau, opt.payload_mass);
         for (int i = 0; i < na; ++i) {
           const double lim_i = model.limits.tau_max[i];
@@ -302,7 +342,7 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
           }
         }
       }
-      if (cart && t <= c_end && (need[k] & 2)) {
+      if (cart && t <= c_end && (bits & 2)) {
         double bound = 0;
         for (int i = 0; i < na; ++i) bound += reach[i] * std::abs(qd[i]);
         if (n == na + 2) bound += qd.tail<2>().norm();
@@ -316,22 +356,25 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
       }
     };
     auto clear = [&] {
-      if (opt.interval_bounds) clear_spans(traj, model, opt, t_end, c_end, torque, cart, reach, times, need);
+      if (opt.interval_bounds) clear_spans(traj, model, opt, t_end, c_end, torque, cart, reach, times, need, ws);
     };
     if (opt.earliest) {
       clear();
       for (size_t k = 0; k < times.size(); ++k) {
         if (e.v && times[k] > e.v->time) break;
-        at(k);
+        at(k, 3);
       }
     } else {
-      // Any violation will do: every stride-th sample first (a violation lasting a few samples
-      // shows up there), then the rest; the same samples in all, so the same verdict.
+      // Any violation will do: the Cartesian speed (the usual one, and cheap) at every
+      // stride-th sample first, then everything left; the same samples in all, so the same
+      // verdict.
       const size_t stride = static_cast<size_t>(std::max(1, opt.coarse_stride));
-      for (size_t k = 0; k < times.size() && !e.v; k += stride) at(k);
+      for (size_t k = 0; k < times.size() && !e.v; k += stride) {
+        at(k, 2);
+        need[k] &= static_cast<unsigned char>(~2u);
+      }
       if (!e.v) clear();  // after the coarse pass: a failing trajectory rarely gets this far
-      for (size_t k = 0; k < times.size() && !e.v; ++k)
-        if (k % stride != 0) at(k);
+      for (size_t k = 0; k < times.size() && !e.v; ++k) at(k, 3);
     }
   }
   return e.v;
