@@ -303,10 +303,12 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
     if (!(opt.dt > 0)) throw Error("verify: VerifyOptions.dt must be > 0");
     for (double t = 0; t < t_end; t += opt.dt) times.push_back(t);
     times.push_back(t_end);
+    const auto grid_end = static_cast<std::ptrdiff_t>(times.size());  // the grid is sorted already
     for (int i = 0; i < n; ++i)
       for (const auto& s : traj.segments(i))
         if (s.t0 <= t_end) times.push_back(s.t0);
-    std::sort(times.begin(), times.end());
+    std::sort(times.begin() + grid_end, times.end());
+    std::inplace_merge(times.begin(), times.begin() + grid_end, times.end());
     RobotWorkspace ws(model);
     Eigen::VectorXd q(n), qd(n), qdd(n), tau(na);
     Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, na);
@@ -368,10 +370,25 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
       // Any violation will do: the Cartesian speed (the usual one, and cheap) at every
       // stride-th sample first, then everything left; the same samples in all, so the same
       // verdict.
+      // Those samples in decreasing order of the prefilter bound: the fastest is the likeliest
+      // to break the cap.
       const size_t stride = static_cast<size_t>(std::max(1, opt.coarse_stride));
-      for (size_t k = 0; k < times.size() && !e.v; k += stride) {
-        at(k, 2);
+      thread_local std::vector<std::pair<double, size_t>> order;
+      order.clear();
+      for (size_t k = 0; k < times.size(); k += stride) {
         need[k] &= static_cast<unsigned char>(~2u);
+        if (!cart || times[k] > c_end) continue;
+        traj.sample(times[k], q, qd, qdd);
+        double bound = 0;
+        for (int i = 0; i < na; ++i) bound += reach[i] * std::abs(qd[i]);
+        if (n == na + 2) bound += qd.tail<2>().norm();
+        if (bound * (1 + 1e-12) + 1e-12 > cart_skip) order.emplace_back(bound, k);
+      }
+      std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+      for (size_t r = 0; r < order.size() && !e.v; ++r) {
+        need[order[r].second] |= 2u;
+        at(order[r].second, 2);
+        need[order[r].second] &= static_cast<unsigned char>(~2u);
       }
       if (!e.v) clear();  // after the coarse pass: a failing trajectory rarely gets this far
       for (size_t k = 0; k < times.size() && !e.v; ++k) at(k, 3);
