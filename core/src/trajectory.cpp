@@ -95,13 +95,14 @@ void Trajectory::append_trajectory(const Trajectory& tail) {
 TrajectoryResult TrajectoryGenerator::generate(const TrajectoryRequest& request,
                                                const KinematicLimits& limits) const {
   const int n = limits.dofs();
-  const std::string who = "trajectory generator '" + alias() + "': ";
+  // error-message prefixes are built only when an error is thrown (this runs for every trajectory)
+  auto who = [&] { return "trajectory generator '" + alias() + "': "; };
   auto size_check = [&](const Eigen::VectorXd& v, const std::string& what) {
     if (v.size() != n)
-      throw Error(who + what + " has " + std::to_string(v.size()) + " entries, the limits have " +
+      throw Error(who() + what + " has " + std::to_string(v.size()) + " entries, the limits have " +
                   std::to_string(n) + " DoFs");
   };
-  if (n == 0) throw Error(who + "limits have no DoFs (limits.qd_max is empty)");
+  if (n == 0) throw Error(who() + "limits have no DoFs (limits.qd_max is empty)");
   size_check(limits.qdd_max, "limits.qdd_max");
   size_check(limits.qddd_max, "limits.qddd_max");
   const bool have_pos = limits.q_min.size() > 0 || limits.q_max.size() > 0;
@@ -117,15 +118,15 @@ TrajectoryResult TrajectoryGenerator::generate(const TrajectoryRequest& request,
     size_check(states[s]->qdd, std::string(names[s]) + ".qdd");
   }
   for (int i = 0; i < n; ++i) {
-    const std::string d = "DoF " + std::to_string(i);
+    auto d = [i] { return "DoF " + std::to_string(i); };
     const double lv[3] = {limits.qd_max[i], limits.qdd_max[i], limits.qddd_max[i]};
     const char* ln[3] = {"velocity", "acceleration", "jerk"};
     for (int k = 0; k < 3; ++k)
       if (!(std::isfinite(lv[k]) && lv[k] > 0))
-        throw Error(who + d + ": " + ln[k] + " limit " + num(lv[k]) +
+        throw Error(who() + d() + ": " + ln[k] + " limit " + num(lv[k]) +
                     " must be finite and > 0 (check the robot's limits YAML)");
     if (have_pos && !(limits.q_min[i] <= limits.q_max[i]))  // NaN fails too; +-inf allowed
-      throw Error(who + d + ": position limits [" + num(limits.q_min[i]) + ", " +
+      throw Error(who() + d() + ": position limits [" + num(limits.q_min[i]) + ", " +
                   num(limits.q_max[i]) + "] are not an interval");
     for (int s = 0; s < 2; ++s) {
       const JointState& st = *states[s];
@@ -133,17 +134,17 @@ TrajectoryResult TrajectoryGenerator::generate(const TrajectoryRequest& request,
       const char* vn[3] = {"position", "velocity", "acceleration"};
       for (int k = 0; k < 3; ++k)
         if (!std::isfinite(vals[k]))
-          throw Error(who + names[s] + " " + vn[k] + " of " + d + " is " + num(vals[k]) +
+          throw Error(who() + names[s] + " " + vn[k] + " of " + d() + " is " + num(vals[k]) +
                       " (must be finite)");
       const double tol = 1e-12;
       if (std::abs(st.qd[i]) > lv[0] * (1 + tol))
-        throw Error(who + names[s] + " velocity of " + d + " is " + num(st.qd[i]) +
+        throw Error(who() + names[s] + " velocity of " + d() + " is " + num(st.qd[i]) +
                     ", outside the limit +-" + num(lv[0]) + " (states outside the limits are not supported)");
       if (std::abs(st.qdd[i]) > lv[1] * (1 + tol))
-        throw Error(who + names[s] + " acceleration of " + d + " is " + num(st.qdd[i]) +
+        throw Error(who() + names[s] + " acceleration of " + d() + " is " + num(st.qdd[i]) +
                     ", outside the limit +-" + num(lv[1]) + " (states outside the limits are not supported)");
       if (have_pos && (st.q[i] < limits.q_min[i] - tol || st.q[i] > limits.q_max[i] + tol))
-        throw Error(who + names[s] + " position of " + d + " is " + num(st.q[i]) +
+        throw Error(who() + names[s] + " position of " + d() + " is " + num(st.q[i]) +
                     ", outside the position limits [" + num(limits.q_min[i]) + ", " +
                     num(limits.q_max[i]) + "]");
     }
