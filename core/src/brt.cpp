@@ -518,6 +518,97 @@ void Brt::speed_lower_bounds(double dd, int nd, int iz, double gamma, double* ou
   }
 }
 
+void Brt::landing_possible(double dd, int nd, int iz, double gamma, std::uint8_t* out) const {
+  const BrtIndexGrid& g = params_.index;
+  const int ng = ng_, nv = nv_;
+  if (nd <= 0) return;
+  std::fill(out, out + nd, std::uint8_t{1});
+  if (!(dd > 0) || iz < 0 || iz > nz_ - 2 || !std::isfinite(gamma)) return;
+  const double fg = (gamma - g.gamma_min) / g.gamma_step;
+  if (fg < 0 || fg > ng - 1) return;  // OutsideIndex everywhere: nothing to decide here
+  const int ig = std::min(static_cast<int>(fg), ng - 2);
+  const double wg = fg - ig, t1 = wg, t2 = wg * wg, t3 = t2 * wg;
+  // Per node (2 rows x columns ig-1..ig+2) and bin: the range of landing rd, zd over the speed
+  // indices an inversion within the bin's distances interpolates between.
+  struct Range {
+    bool reach = false;
+    double rd0 = 0, rd1 = 0, zd0 = 0, zd1 = 0;
+  };
+  std::vector<Range> nr(static_cast<std::size_t>(8) * nd);
+  for (int row = 0; row < 2; ++row)
+    for (int c = 0; c < 4; ++c) {
+      const int jg = ig - 1 + c;
+      if (jg < 0 || jg > ng - 1) continue;
+      const std::size_t node = static_cast<std::size_t>(iz + row) * ng + jg;
+      const Node* n = &index_[node * nv];
+      const int m0 = runs_[2 * node], m1 = runs_[2 * node + 1];
+      if (m0 >= nv) continue;
+      int lo = m0, hi = m0;
+      for (int k = 0; k < nd; ++k) {
+        const double a = std::max(k * dd - 1e-9, static_cast<double>(n[m0].d));
+        const double b = std::min((k + 1) * dd + 1e-9, static_cast<double>(n[m1].d));
+        if (!(a <= b)) continue;
+        while (lo + 1 <= m1 && n[lo + 1].d <= a) ++lo;
+        while (hi < m1 && n[hi].d < b) ++hi;
+        Range& r = nr[(row * 4 + c) * static_cast<std::size_t>(nd) + k];
+        r.reach = true;
+        const int first = std::max(m0, lo - 1);  // (an inversion at a = n[m1].d mixes m1 - 1 and m1)
+        r.rd0 = r.rd1 = n[first].lrd;
+        r.zd0 = r.zd1 = n[first].lzd;
+        for (int m = first + 1; m <= std::min(hi + 1, m1); ++m) {
+          r.rd0 = std::min(r.rd0, static_cast<double>(n[m].lrd)), r.rd1 = std::max(r.rd1, static_cast<double>(n[m].lrd));
+          r.zd0 = std::min(r.zd0, static_cast<double>(n[m].lzd)), r.zd1 = std::max(r.zd1, static_cast<double>(n[m].lzd));
+        }
+      }
+    }
+  const LandingSet& L = params_.landing;
+  const double slack = 1e-9;  // interpolation round-off, far above double precision
+  const double th_lo = L.min_descent(0.0) - 1e-12 - slack, th_hi = L.max_descent + 1e-12 + slack;
+  const double v_lo = L.speed_min - 1e-12 - slack, v_hi = L.speed_max + 1e-12 + slack;
+  for (int k = 0; k < nd; ++k) {
+    bool possible = false;
+    auto try_set = [&](int first, int count) {
+      if (possible || first < 0 || first + count - 1 > ng - 1) return;
+      double cw[4];
+      gamma_weights(count, first == ig, t1, t2, t3, cw);
+      double R0 = 0, R1 = 0, Z0 = 0, Z1 = 0;
+      for (int b = 0; b < count; ++b) {
+        const Range& x = nr[(0 * 4 + (first + b - ig + 1)) * static_cast<std::size_t>(nd) + k];
+        const Range& y = nr[(1 * 4 + (first + b - ig + 1)) * static_cast<std::size_t>(nd) + k];
+        if (!x.reach || !y.reach) return;  // this set is never used in the patch
+        // (1 - wz) x + wz y lies in the hull of both rows' ranges, whatever wz in [0, 1]
+        const double r0 = std::min(x.rd0, y.rd0), r1 = std::max(x.rd1, y.rd1);
+        const double z0 = std::min(x.zd0, y.zd0), z1 = std::max(x.zd1, y.zd1);
+        if (cw[b] >= 0) R0 += cw[b] * r0, R1 += cw[b] * r1, Z0 += cw[b] * z0, Z1 += cw[b] * z1;
+        else R0 += cw[b] * r1, R1 += cw[b] * r0, Z0 += cw[b] * z1, Z1 += cw[b] * z0;
+      }
+      const double sr = slack * (1 + std::abs(R0) + std::abs(R1)), sz = slack * (1 + std::abs(Z0) + std::abs(Z1));
+      R0 -= sr, R1 += sr, Z0 -= sz, Z1 += sz;
+      if (!(R1 > 0)) return;  // contains() needs rd > 0
+      // speed range over the box [R0, R1] x [Z0, Z1]
+      const double cr = std::clamp(0.0, R0, R1), cz = std::clamp(0.0, Z0, Z1);
+      const double smin = std::hypot(cr, cz);
+      const double smax = std::max({std::hypot(R0, Z0), std::hypot(R0, Z1), std::hypot(R1, Z0), std::hypot(R1, Z1)});
+      if (smax < v_lo || smin > v_hi) return;
+      if (R0 > 0) {  // right half plane: atan2(-zd, rd) is continuous, extremes at the corners
+        double tmin = std::numeric_limits<double>::infinity(), tmax = -tmin;
+        for (double r : {R0, R1})
+          for (double z : {Z0, Z1}) {
+            const double th = std::atan2(-z, r);
+            tmin = std::min(tmin, th), tmax = std::max(tmax, th);
+          }
+        if (tmax < th_lo || tmin > th_hi) return;
+      }
+      possible = true;
+    };
+    try_set(ig - 1, 4);
+    try_set(ig, 3);
+    try_set(ig - 1, 3);
+    try_set(ig, 2);
+    out[k] = possible ? 1 : 0;
+  }
+}
+
 RequiredSpeed Brt::query(double r, double z, double gamma, bool edges) const {
   RequiredSpeed out;
   const BrtIndexGrid& g = params_.index;

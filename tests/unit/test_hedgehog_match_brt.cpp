@@ -3,6 +3,8 @@
 //    Brt::required_speed, bit for bit;
 //  - Brt::speed_lower_bounds equals the single-patch Brt::speed_lower_bound, and is a lower bound
 //    of every InTube required_speed in its patch (the property the matcher's rejection rests on);
+//  - Brt::landing_possible is 1 for every patch with an InTube required_speed sample (the matcher
+//    sets the bound to +inf where it is 0);
 //  - the table form with speed bounds (prepare_match with the BRT) returns the same candidates and
 //    the same reason as the table form without them, and the same candidates as the per-query
 //    form (match_direct, full required_speed, no bounds);
@@ -100,6 +102,46 @@ TEST(BrtFastQuery, SpeedLowerBoundHoldsOnDenseSamples) {
               tight, worst_gap);
   EXPECT_GT(checked, 10000);
   EXPECT_GT(tight, checked / 2);  // a bound of 0 everywhere would pass the inequality, not this
+}
+
+TEST(BrtFastQuery, LandingPossibleHoldsOnDenseSamples) {
+  // Brt::landing_possible says 0 only for patches where no required_speed query is InTube; the
+  // matcher's bound is +inf there. Dense samples of every patch (corners and interior points).
+  const Brt& brt = *gravity_brt().brt;
+  const BrtIndexGrid& g = brt.params().index;
+  const double dd = 0.01;
+  const int nd = 400;
+  std::vector<std::uint8_t> flag(nd);
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<double> gammas;
+  for (int k = 0; k <= 10; ++k) gammas.push_back((20.0 + 5 * k) * M_PI / 180);
+  for (int k = 0; k < 6; ++k) gammas.push_back(-0.5 + 2.0 * U(rng));
+  long in_tube = 0, impossible_bins = 0, bins = 0, sampled_in_impossible = 0;
+  for (int iz = 20; iz < brt.index_nz() - 1; iz += 2)
+    for (double gamma : gammas) {
+      brt.landing_possible(dd, nd, iz, gamma, flag.data());
+      for (int k = 0; k < nd; ++k) {
+        ++bins;
+        impossible_bins += !flag[k];
+        for (int s = 0; s < 8; ++s) {
+          const double fd = s < 2 ? s : U(rng);
+          const double fz = s == 0 || s == 2 ? 1e-6 : (s == 1 || s == 3 ? 1 - 1e-6 : U(rng));
+          const double d = (k + fd) * dd;
+          const double z = g.z_min + (iz + fz) * g.z_step;
+          const RequiredSpeed rs = brt.required_speed(-d, z, gamma);
+          sampled_in_impossible += !flag[k];
+          if (!rs.in_tube()) continue;
+          ++in_tube;
+          ASSERT_TRUE(flag[k]) << "InTube query in a patch said impossible: d=" << d << " z=" << z
+                               << " gamma=" << gamma << " iz=" << iz << " bin " << k;
+        }
+      }
+    }
+  std::printf("%ld in-tube samples, all in possible patches; %ld of %ld patches impossible (%ld samples)\n",
+              in_tube, impossible_bins, bins, sampled_in_impossible);
+  EXPECT_GT(in_tube, 10000);
+  EXPECT_GT(impossible_bins, bins / 10);  // all-1 flags would pass the inequality, not this
 }
 
 TEST(HedgehogMatchBrt, BoundsChangeNothing) {

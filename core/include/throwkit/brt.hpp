@@ -210,6 +210,12 @@ class Brt {
   /// speed_lower_bound for the distance bins [k dd - 1e-9, (k + 1) dd + 1e-9], k = 0..nd-1, at
   /// once (out[k]); about the cost of nd / 20 single calls.
   void speed_lower_bounds(double dd, int nd, int iz, double gamma, double* out) const;
+  /// For the same patches as speed_lower_bounds (distance bins k = 0..nd-1 of width dd, z cell iz,
+  /// this gamma): out[k] = 0 when no query of the patch can land with a velocity in the landing
+  /// set (so none is InTube), else 1. From the ranges of the node landing velocities the
+  /// interpolation mixes (speed indices reached over the patch's distances, both z rows, the signs
+  /// of the gamma weights); a test checks it against dense sampling of required_speed.
+  void landing_possible(double dd, int nd, int iz, double gamma, std::uint8_t* out) const;
   int index_nz() const { return nz_; }  ///< params().index.nz(), cached
 
   /// Bounds of the stored states: min and max of r, z, rd, zd.

@@ -273,11 +273,18 @@ std::shared_ptr<const MatchTable> prepare_match(const Hedgehog& hh, const RobotM
   T->lb_ng = P.ngamma();
   T->speed_lb.assign(static_cast<std::size_t>(T->lb_nz) * T->lb_ng * T->lb_nd, 0.0f);
   std::vector<double> row(T->lb_nd);
+  std::vector<std::uint8_t> lands(T->lb_nd);
   for (int iz = 0; iz < T->lb_nz; ++iz)
     for (int ig = 0; ig < T->lb_ng; ++ig) {
       brt->speed_lower_bounds(T->lb_dd, T->lb_nd, iz, P.gamma_at(ig), row.data());
+      // no InTube query where no landing velocity can be in the landing set: bound +inf
+      brt->landing_possible(T->lb_dd, T->lb_nd, iz, P.gamma_at(ig), lands.data());
       float* out = T->speed_lb.data() + (static_cast<std::size_t>(iz) * T->lb_ng + ig) * T->lb_nd;
       for (int k = 0; k < T->lb_nd; ++k) {
+        if (!lands[k]) {
+          out[k] = std::numeric_limits<float>::infinity();
+          continue;
+        }
         float f = static_cast<float>(row[k]);
         if (static_cast<double>(f) > row[k]) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
         out[k] = f;
@@ -571,6 +578,7 @@ ProposalResult match_fixed_lazy(const Hedgehog& hh, const MatchTable& T, const R
       const double lb = speed_bound.at((u.height - zq) * inv_zstep, d, u.ig);
       if (lb > u.speed - margin) continue;  // too slow (tallied by the recount if it comes to that)
       ub = u.speed - lb;
+      if (std::isnan(ub)) ub = inf;  // (a NaN bound would break the heap's order; none is made)
     }
     scanned.push_back({ub, u.gi, ui});
   }
