@@ -186,6 +186,7 @@ struct CollisionChecker::Impl {
     std::vector<double> pp;               // per self pair (primitive level)
     std::vector<double> v;                // per group: point-speed bound (m/s)
     std::vector<double> v_pair, v_pp;     // per group pair, per self pair: distance-rate bounds
+    double step = 0;                      // the sweep's sampling step (s)
     double next() const {
       double m = std::numeric_limits<double>::infinity();
       for (const auto* x : {&surf, &pair, &box})
@@ -317,6 +318,18 @@ struct CollisionChecker::Impl {
       return signed_distance(pr.geom.get(), to_fcl(T), slab.get(), Tl);
     }
     return signed_distance(pr.geom.get(), to_fcl(T), surface_exact.get(), Ts);
+  }
+
+  // Distance between the inflated shapes of primitives a and b (apart), less that tolerance:
+  // a slack of their pair test (rigid motion: it shrinks no faster than the sphere distance can;
+  // kDistanceTolerance above).
+  double shape_gap(int a, int b, Poses& P) const {
+    fcl::DistanceRequestd rq;
+    rq.gjk_solver_type = fcl::GST_LIBCCD;
+    fcl::DistanceResultd rs;
+    return fcl::distance(prims[static_cast<size_t>(a)].inflated.get(), to_fcl(pose(P, a)),
+                         prims[static_cast<size_t>(b)].inflated.get(), to_fcl(pose(P, b)), rq, rs) -
+           kDistanceTolerance;
   }
 
   bool pair_hit(int a, int b, Poses& P) const {
@@ -462,24 +475,21 @@ struct CollisionChecker::Impl {
             }
             const double ps = (pose(P, a).translation() - pose(P, b).translation()).norm() -
                               (prims[static_cast<size_t>(a)].bound_r + prims[static_cast<size_t>(b)].bound_r + margin);
-            S->pp[k] = ps > 0 ? resume(t, ps, S->v_pp[k]) : t;
-            due = std::min(due, S->pp[k]);
+            if (ps > 0) {  // the sphere test rejects (as pair_hit's would)
+              double r = resume(t, ps, S->v_pp[k]);
+              // Close call: the shapes' own distance may buy more time than their spheres'.
+              if (r < t + 8 * S->step) r = std::max(r, resume(t, shape_gap(a, b, P), S->v_pp[k]));
+              S->pp[k] = r;
+              due = std::min(due, r);
+              continue;
+            }
+            S->pp[k] = t;
           }
           if (!pair_hit(a, b, P)) {
-            if (S && S->pp[k] <= t) {
-              // Spheres overlap but the (inflated) shapes do not: their distance, less FCL's
-              // precision, is the slack (rigid motion: it shrinks at most at the same rate).
-              const Prim& A = prims[static_cast<size_t>(a)];
-              const Prim& B = prims[static_cast<size_t>(b)];
-              fcl::DistanceRequestd rq;
-              rq.gjk_solver_type = fcl::GST_LIBCCD;
-              fcl::DistanceResultd rs;
-              const double d = fcl::distance(A.inflated.get(), to_fcl(pose(P, a)), B.inflated.get(),
-                                             to_fcl(pose(P, b)), rq, rs) - kDistanceTolerance;
-              if (d > 0) {
-                S->pp[k] = resume(t, d, S->v_pp[k]);
-                due = std::min(due, S->pp[k]);
-              }
+            if (S) {
+              const double gap = shape_gap(a, b, P);
+              if (gap > 0) S->pp[k] = resume(t, gap, S->v_pp[k]);
+              due = std::min(due, S->pp[k]);
             }
             continue;
           }
@@ -773,6 +783,7 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
     S.v.resize(G);
     for (size_t g = 0; g < G; ++g) S.v[g] = impl_->group_speed(g, qd_abs, vb);
     impl_->rates(qd_abs, S);
+    S.step = dt;
     S.pp.assign(impl_->self_pairs.size(), 0.0);
     S.surf.assign(G, inf);
     if (scene)
