@@ -210,6 +210,12 @@ struct Reasons {
     auto& e = by_stage[stage];
     if (e.first++ == 0) e.second = detail;
   }
+  /// The same; the detail is only formatted for a stage's first rejection.
+  template <class F>
+  void add_lazy(const std::string& stage, F&& detail) {
+    auto& e = by_stage[stage];
+    if (e.first++ == 0) e.second = detail();
+  }
   std::string str() const {
     std::ostringstream os;
     bool first = true;
@@ -664,7 +670,7 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
         stage += " [" + viol->quantity + (viol->time < t_rel - w1 - 1e-9 ? " in the approach]"
                                           : viol->time > t_rel + w2 + 1e-9 ? " in the braking]"
                                                                            : " in the window]");
-      reasons.add(stage, viol->message());
+      reasons.add_lazy(stage, [&] { return viol->message(); });
       return false;
     }
     tt = Clock::now();
@@ -705,8 +711,9 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
     release_state_at(setup_, ws, res.trajectory, res.trajectory.target_time(), p, v);
     lc = check_landing(*setup_.flight, setup_.object, q.box, p, v, opt_.landing_tolerance);
     if (!lc.in_box) {
-      reasons.add("landing check", "lands at (" + fmt(lc.landing.x()) + ", " + fmt(lc.landing.y()) +
-                                       "), margin " + fmt(lc.margin) + " m");
+      reasons.add_lazy("landing check", [&] {
+        return "lands at (" + fmt(lc.landing.x()) + ", " + fmt(lc.landing.y()) + "), margin " + fmt(lc.margin) + " m";
+      });
       return false;
     }
     return true;
