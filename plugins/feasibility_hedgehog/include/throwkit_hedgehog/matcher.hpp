@@ -66,7 +66,8 @@ struct MatchTable {
   std::vector<double> jv;             ///< 3 x dof per entry (column-major): velocity Jacobian there
   /// Speed lower bounds (prepare_match with a BRT): for BRT index z cell iz, hedgehog pitch ig and
   /// distance bin kd = floor(d / lb_dd), a speed <= Brt::required_speed(-d, z, gamma) wherever
-  /// that is InTube (Brt::speed_lower_bounds, rounded down to float). An entry whose bound
+  /// that is InTube (Brt::speed_lower_bounds, rounded down to float; +inf where
+  /// Brt::landing_possible says no landing velocity there is in the landing set). An entry whose bound
   /// exceeds its speed minus the margin fails the exact test, so it is rejected without it; every
   /// other entry gets the exact look-up. Empty: no bounds.
   const Brt* lb_brt = nullptr;  ///< the BRT they were made from (match uses them only with it)
