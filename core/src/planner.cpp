@@ -33,6 +33,7 @@ PlannerOptions load_planner_options(const Config& config) {
   o.max_trajectories = r.get_int("max_trajectories", o.max_trajectories, 1, 1000000);
   o.dt = r.get_double_in("dt", o.dt, 1e-4, 0.1);
   o.cartesian_limit = r.get_bool("cartesian_limit", o.cartesian_limit);
+  o.retime_for_cartesian = r.get_bool("retime_for_cartesian", o.retime_for_cartesian);
   o.robust = r.get_bool("robust", o.robust);
   o.window_step = r.get_double_in("window_step", o.window_step, 1e-4, 0.05);
   o.landing_tolerance = r.get_double_in("landing_tolerance", o.landing_tolerance, 0.0, 0.5);
@@ -660,10 +661,15 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
   vopt.payload_mass = setup_.object.mass;
   vopt.earliest = false;  // the verdict is all the planner needs (and a true violation as the reason)
   // Full verification, then the checking plugins; rejections are tallied by stage.
-  auto verify_and_check = [&](const ThrowCandidate& c, const Trajectory& traj, double t_rel) -> bool {
+  // `overshoot`: set to (tool speed found / cap) when the failure is the tool's Cartesian speed
+  // before the release (what retime_for_cartesian retries), else 0.
+  auto verify_and_check = [&](const ThrowCandidate& c, const Trajectory& traj, double t_rel,
+                              double* overshoot = nullptr) -> bool {
     auto tt = Clock::now();
     auto viol = verify(traj, m, vopt);
     t_verify += ms_since(tt);
+    if (overshoot)
+      *overshoot = viol && viol->quantity == "cartesian_speed" && viol->time < t_rel ? viol->value / viol->limit : 0.0;
     if (viol) {
       std::string stage = "verifier";
       if (opt_.robust)  // which part of the robust motion breaks which limit
@@ -690,14 +696,34 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
   // The candidate's trajectory (the configured generator; robust: the gravity-following window)
   // and its release state as the trajectory produces it, flown forward from the object's centre.
   // False, with the reason tallied, when either fails.
-  auto generate_and_land = [&](const ThrowCandidate& c, TrajectoryResult& res, LandingCheck& lc) -> bool {
+  // Re-timing for the Cartesian cap: level L scales the joint velocity limits by
+  // retime_scale[L] (never below the candidate's release or the start velocities). After a
+  // failure at level l with the tool at `overshoot` times the cap, the next level is the first
+  // whose scale is within scale[l] / overshoot (tool speed roughly follows joint speed), else
+  // the slowest; the exhaustive and the best-first loops use the same rule.
+  const double retime_scale[4] = {1.0, 0.75, 0.55, 0.4};
+  const int retime_levels = opt_.retime_for_cartesian && !opt_.robust && vopt.check_cartesian ? 3 : 0;
+  auto next_level = [&](int level, double overshoot) {
+    if (!(overshoot > 1) || level >= retime_levels) return -1;
+    int L = level + 1;
+    while (L < retime_levels && retime_scale[L] > retime_scale[level] / overshoot) ++L;
+    return L;
+  };
+  auto level_limits = [&](const ThrowCandidate& c, int level) {
+    KinematicLimits L = limits_;
+    for (int i = 0; i < n; ++i)
+      L.qd_max[i] = std::min(limits_.qd_max[i], std::max({retime_scale[level] * limits_.qd_max[i],
+                                                          1.001 * std::abs(c.qd[i]), 1.001 * std::abs(current.qd[i])}));
+    return L;
+  };
+  auto generate_and_land = [&](const ThrowCandidate& c, TrajectoryResult& res, LandingCheck& lc, int level = 0) -> bool {
     TrajectoryRequest req;
     req.start = current;
     req.target = {c.q, c.qd, Eigen::VectorXd::Zero(n)};
     req.braking = true;
     auto tt = Clock::now();
     res = opt_.robust ? gravity_following(setup_, limits_, c, current, w1, w2, q.box.center.z())
-                      : setup_.trajectory->generate(req, limits_);
+                      : setup_.trajectory->generate(req, level ? level_limits(c, level) : limits_);
     t_traj += ms_since(tt);
     ++plan.trajectories;
     if (!res.ok) {
@@ -729,6 +755,7 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
     std::size_t pos, idx;
     Trajectory traj;
     LandingCheck lc;
+    int level = 0;  // re-timing level
   };
   auto later = [](const Generated& a, const Generated& b) {
     return a.t_rel != b.t_rel ? a.t_rel > b.t_rel : a.pos > b.pos;
@@ -740,7 +767,19 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
       std::pop_heap(queue.begin(), queue.end(), later);
       Generated g = std::move(queue.back());
       queue.pop_back();
-      if (!verify_and_check(cands[g.idx], g.traj, g.t_rel)) continue;
+      double overshoot = 0;
+      if (!verify_and_check(cands[g.idx], g.traj, g.t_rel, &overshoot)) {
+        // the slower variant's release time is not earlier (tighter limits): the queue order holds
+        TrajectoryResult res;
+        LandingCheck lc;
+        const int L = next_level(g.level, overshoot);
+        if (L > 0 && plan.trajectories < opt_.max_trajectories && generate_and_land(cands[g.idx], res, lc, L)) {
+          const double t_rel = res.trajectory.target_time();
+          queue.push_back({t_rel, g.pos, g.idx, std::move(res.trajectory), lc, L});
+          std::push_heap(queue.begin(), queue.end(), later);
+        }
+        continue;
+      }
       best = static_cast<int>(g.idx);
       best_cost = g.t_rel;
       best_traj = std::move(g.traj);
@@ -772,10 +811,17 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
     const ThrowCandidate& c = cands[s.idx];
     TrajectoryResult res;
     LandingCheck lc;
-    if (!generate_and_land(c, res, lc)) continue;
+    bool verified = false;
+    for (int level = 0; level >= 0;) {
+      if (level > 0 && !opt_.exhaustive && plan.trajectories >= opt_.max_trajectories) break;
+      if (!generate_and_land(c, res, lc, level)) break;
+      double overshoot = 0;
+      verified = verify_and_check(c, res.trajectory, res.trajectory.target_time(), &overshoot);
+      level = verified ? -1 : next_level(level, overshoot);
+    }
+    if (!verified) continue;
     const Trajectory& traj = res.trajectory;
     const double t_rel = traj.target_time();
-    if (!verify_and_check(c, traj, t_rel)) continue;
     double cost = opt_.cost == PlannerOptions::Cost::ShortestDuration ? t_rel : -lc.margin;
     WindowResult win;
     if (opt_.robust) {

@@ -28,6 +28,11 @@ struct PlannerOptions {
   int max_trajectories = 64;     ///< give up after this many trajectory computations
   double dt = 0.002;             ///< sampling step of the plan's JSON trajectory (s)
   bool cartesian_limit = true;   ///< verify the tool's Cartesian speed limit (robot limits YAML)
+  /// A time-optimal approach (joints synchronised in joint space) can pass the tool's Cartesian
+  /// speed cap on its way to a release that is within it. When verification finds that, retry
+  /// the candidate with the joint velocity limits scaled by 0.75, 0.55, 0.4 (never below the
+  /// release or start velocities) before giving it up (not robust mode: it has its own).
+  bool retime_for_cartesian = true;
   /// Delay-robust finger throws: around the release the tool follows the object's own free-flight
   /// arc (tool acceleration = gravity, as in Liu & Billard's "tube acceleration"), so a release
   /// anywhere in the effector's delay window leaves the object on the same flight; selection
@@ -47,7 +52,8 @@ struct PlannerOptions {
 
 /// Reads the config's `planner:` section strictly:
 ///   planner: {cost: duration|margin, exhaustive: false, max_trajectories: 64, dt: 0.002,
-///             cartesian_limit: true, robust: false, landing_tolerance: 0.0, verify_dt: 0.001}
+///             cartesian_limit: true, retime_for_cartesian: true, robust: false,
+///             landing_tolerance: 0.0, verify_dt: 0.001}
 PlannerOptions load_planner_options(const Config& config);
 
 /// Where a flown release state crosses the box opening height, and by how much it clears the rim.
