@@ -75,8 +75,10 @@ TEST(Planner, EveryPlanAcrossTheExperimentRangeIsVerified) {
       continue;
     }
     ++feasible;
-    VerifyOptions vo;
+    VerifyOptions vo;  // the reference: every sample evaluated, no span or prefilter shortcuts
     vo.payload_mass = f.setup->object.mass;
+    vo.interval_bounds = false;
+    vo.cartesian_prefilter = false;
     auto viol = verify(p.trajectory, m, vo);
     EXPECT_FALSE(viol.has_value()) << viol->message();
     // release agrees with the trajectory
@@ -127,6 +129,53 @@ TEST(Planner, BestFirstEqualsExhaustive) {
     EXPECT_LE(a.trajectories, b.trajectories);
   }
   EXPECT_GT(compared, 0);
+}
+
+// retime_for_cartesian: targets whose every full-speed approach passes the 1.7 m/s cap get a
+// plan with a slower approach. Each such plan keeps the cap at every 0.5 ms (tool speed from the
+// Jacobian, computed here) and passes the every-sample verifier; where both planners find a
+// plan, re-timing (more options) never gives a later release.
+TEST(Planner, RetimedApproachesKeepTheCartesianCap) {
+  auto& on = ball();
+  static Fixture off = [] {
+    Fixture f("configs/panda_ball.yaml");
+    PlannerOptions o = load_planner_options(f.setup->config);
+    o.retime_for_cartesian = false;
+    f.planner = std::make_unique<Planner>(*f.setup, o);
+    return f;
+  }();
+  const RobotModel& m = on.setup->robot;
+  RobotWorkspace ws(m);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, m.dof());
+  int only_retimed = 0, both = 0;
+  for (const auto& target : experiment_targets(30, 5)) {
+    ThrowPlan a = on.planner->plan(on.planner->make_query(target));
+    ThrowPlan b = off.planner->plan(off.planner->make_query(target));
+    if (b.feasible) {
+      ASSERT_TRUE(a.feasible) << target.transpose() << ": " << a.reason;
+      ++both;
+      EXPECT_LE(a.release.time, b.release.time + 1e-9) << target.transpose();
+      continue;
+    }
+    if (!a.feasible) continue;
+    ++only_retimed;
+    VerifyOptions vo;
+    vo.payload_mass = on.setup->object.mass;
+    vo.interval_bounds = false;
+    vo.cartesian_prefilter = false;
+    auto viol = verify(a.trajectory, m, vo);
+    EXPECT_FALSE(viol.has_value()) << target.transpose() << ": " << viol->message();
+    double peak = 0;
+    for (double t = 0; t <= a.trajectory.duration(); t += 5e-4) {
+      JointState s = a.trajectory.state_at(t);
+      jacobian(m, ws, s.q, J);
+      peak = std::max(peak, (J.topRows<3>() * s.qd).norm());
+    }
+    EXPECT_LE(peak, m.cartesian.max_speed + 1e-9) << target.transpose();
+  }
+  std::printf("feasible only with re-timing: %d; with and without: %d (of 30)\n", only_retimed, both);
+  EXPECT_GT(only_retimed, 0);
+  EXPECT_GT(both, 0);
 }
 
 TEST(Planner, InfeasibleTargetSaysWhy) {
