@@ -178,15 +178,18 @@ struct CollisionChecker::Impl {
   // s > 0 (sphere distance beyond the test's threshold) at time t and v an upper bound of the
   // rate at which that distance can shrink, the sphere test rejects at every t' < t + s / v, as it
   // would if evaluated there; samples at which every test is so rejected are skipped (no
-  // kinematics at all). The outcome is the same as testing every sample. The rates: against the
-  // surface and the box, the group's point-speed bound; between two bodies, only the joints
-  // between them change their distance, so the far body's reach from those joints alone.
+  // kinematics at all). The outcome is the same as testing every sample. The rates, from each
+  // DoF's largest speed in the 50 ms window (see resume_local): against the surface and the box,
+  // the group's point-speed bound; between two bodies, only the joints between them change their
+  // distance, so the far body's reach from those joints alone.
   struct Schedule {
     std::vector<double> surf, pair, box;  // per group; per group pair; per group x box part
     std::vector<double> pp;               // per self pair (primitive level)
-    std::vector<double> v;                // per group: point-speed bound (m/s)
-    std::vector<double> v_pair, v_pp;     // per group pair, per self pair: distance-rate bounds
     double step = 0;                      // the sweep's sampling step (s)
+    // Local speed bounds: per window of `window` s, each DoF's largest |qd| on the segments that
+    // overlap it (row w: window w; base speed in the last column).
+    double window = 0.05;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> qd_w;
     double next() const {
       double m = std::numeric_limits<double>::infinity();
       for (const auto* x : {&surf, &pair, &box})
@@ -194,32 +197,41 @@ struct CollisionChecker::Impl {
       return m;
     }
   };
-  // Rate bound of the distance between a point on body `lo` and one on body `hi` (lo < hi; -1:
-  // the base), reach_hi: the far point's distance bounds to each joint's origin.
-  double relative_speed(int lo, int hi, const std::vector<double>& reach_hi, const Eigen::VectorXd& qd_abs) const {
-    double v = 0;
-    for (int j = std::max(lo + 1, 0); j <= hi && j < model.dof(); ++j) v += qd_abs[j] * reach_hi[static_cast<size_t>(j)];
-    return v;
+  // When a test with `slack` at time t can next fail: its distance shrinks at most at the rate of
+  // the window it is in (windowed speed bounds), so walk forward through the windows until the
+  // slack is used up. The rate of a test: joints lo+1 .. hi of `reach` (the far point's distance
+  // bounds), plus the base speed when `base`.
+  double resume_local(const Schedule& S, double t, double slack, int lo, int hi,
+                      const std::vector<double>& reach, bool base) const {
+    const double inf = std::numeric_limits<double>::infinity();
+    const long K = S.qd_w.rows();
+    if (K == 0) return inf;
+    const int na = model.dof(), j0 = std::max(lo + 1, 0), j1 = std::min(hi, na - 1);
+    long w = std::clamp(static_cast<long>(std::floor(t / S.window)), 0L, K - 1);
+    double tc = t, left = (1 - 1e-9) * slack;
+    for (; w < K; ++w) {
+      double v = base ? S.qd_w(w, na) : 0.0;
+      for (int j = j0; j <= j1; ++j) v += S.qd_w(w, j) * reach[static_cast<size_t>(j)];
+      const double te = (w + 1 == K) ? inf : static_cast<double>(w + 1) * S.window;
+      if (v * (te - tc) >= left) return tc + left / v;
+      left -= v * (te - tc);
+      tc = te;
+    }
+    return inf;  // past the end: nothing left to check
   }
-  void rates(const Eigen::VectorXd& qd_abs, Schedule& S) const {
-    S.v_pair.resize(group_pairs.size());
-    for (size_t k = 0; k < group_pairs.size(); ++k) {
-      const int a = group_pairs[k].ga, b = group_pairs[k].gb;
-      const int ba = groups[static_cast<size_t>(a)].pose_body, bb = groups[static_cast<size_t>(b)].pose_body;
-      S.v_pair[k] = relative_speed(std::min(ba, bb), std::max(ba, bb), group_reach[static_cast<size_t>(ba >= bb ? a : b)], qd_abs);
-    }
-    S.v_pp.resize(self_pairs.size());
-    for (size_t k = 0; k < self_pairs.size(); ++k) {
-      const Prim& A = prims[static_cast<size_t>(self_pairs[k].first)];
-      const Prim& B = prims[static_cast<size_t>(self_pairs[k].second)];
-      S.v_pp[k] = relative_speed(std::min(A.pose_body, B.pose_body), std::max(A.pose_body, B.pose_body),
-                                 A.pose_body >= B.pose_body ? A.reach : B.reach, qd_abs);
-    }
+  double resume_pair(const Schedule& S, double t, double slack, int ga, int gb) const {
+    const int ba = groups[static_cast<size_t>(ga)].pose_body, bb = groups[static_cast<size_t>(gb)].pose_body;
+    return resume_local(S, t, slack, std::min(ba, bb), std::max(ba, bb),
+                        group_reach[static_cast<size_t>(ba >= bb ? ga : gb)], false);
+  }
+  double resume_prims(const Schedule& S, double t, double slack, int a, int b) const {
+    if (!(slack > 0)) return t;
+    const Prim& A = prims[static_cast<size_t>(a)];
+    const Prim& B = prims[static_cast<size_t>(b)];
+    return resume_local(S, t, slack, std::min(A.pose_body, B.pose_body), std::max(A.pose_body, B.pose_body),
+                        A.pose_body >= B.pose_body ? A.reach : B.reach, false);
   }
   static constexpr double kDistanceTolerance = 2e-3;  // m, below FCL 0.7 / libccd distance errors
-  static double resume(double t, double slack, double v) {
-    return v > 0 ? t + (1 - 1e-9) * slack / v : std::numeric_limits<double>::infinity();
-  }
 
   // Primitive poses of one configuration, computed when first needed; group centres eagerly.
   struct Poses {
@@ -388,13 +400,6 @@ struct CollisionChecker::Impl {
     }
   }
 
-  // Point-speed bound of group g for per-DoF speed bounds qd_abs (see prim_speed).
-  double group_speed(size_t g, const Eigen::VectorXd& qd_abs, double base_speed) const {
-    double v = base_speed;
-    for (int j = 0; j <= groups[g].pose_body && j < model.dof(); ++j)
-      v += qd_abs[j] * group_reach[g][static_cast<size_t>(j)];
-    return v;
-  }
 
   void order_self_pairs() {
     auto key = [&](const std::pair<int, int>& pr) {
@@ -437,7 +442,11 @@ struct CollisionChecker::Impl {
         } else {
           const double slack = surface_slack(P, g, Ts);
           gn = slack <= 0;
-          if (S) S->surf[static_cast<size_t>(g)] = slack > 0 ? resume(t, slack, S->v[static_cast<size_t>(g)]) : t;
+          if (S)
+            S->surf[static_cast<size_t>(g)] =
+                slack > 0 ? resume_local(*S, t, slack, -1, groups[static_cast<size_t>(g)].pose_body,
+                                         group_reach[static_cast<size_t>(g)], true)
+                          : t;
         }
       }
       if (!gn) continue;
@@ -462,7 +471,7 @@ struct CollisionChecker::Impl {
         const double slack = (P.gc[static_cast<size_t>(gp.ga)] - P.gc[static_cast<size_t>(gp.gb)]).norm() -
                              (groups[static_cast<size_t>(gp.ga)].radius + groups[static_cast<size_t>(gp.gb)].radius + margin);
         if (slack > 0) {
-          if (S) S->pair[gk] = resume(t, slack, S->v_pair[gk]);
+          if (S) S->pair[gk] = resume_pair(*S, t, slack, gp.ga, gp.gb);
           continue;
         }
         double due = inf;  // the group pair is due again when its first primitive pair is
@@ -476,9 +485,9 @@ struct CollisionChecker::Impl {
             const double ps = (pose(P, a).translation() - pose(P, b).translation()).norm() -
                               (prims[static_cast<size_t>(a)].bound_r + prims[static_cast<size_t>(b)].bound_r + margin);
             if (ps > 0) {  // the sphere test rejects (as pair_hit's would)
-              double r = resume(t, ps, S->v_pp[k]);
+              double r = resume_prims(*S, t, ps, a, b);
               // Close call: the shapes' own distance may buy more time than their spheres'.
-              if (r < t + 8 * S->step) r = std::max(r, resume(t, shape_gap(a, b, P), S->v_pp[k]));
+              if (r < t + 8 * S->step) r = std::max(r, resume_prims(*S, t, shape_gap(a, b, P), a, b));
               S->pp[k] = r;
               due = std::min(due, r);
               continue;
@@ -488,7 +497,7 @@ struct CollisionChecker::Impl {
           if (!pair_hit(a, b, P)) {
             if (S) {
               const double gap = shape_gap(a, b, P);
-              if (gap > 0) S->pp[k] = resume(t, gap, S->v_pp[k]);
+              if (gap > 0) S->pp[k] = resume_prims(*S, t, gap, a, b);
               due = std::min(due, S->pp[k]);
             }
             continue;
@@ -771,19 +780,33 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
   const double T_end = traj.duration(), t_rel = traj.target_time();
   const int n = traj.dofs(), na = m.dof();
   // The schedule of group tests (see Impl::Schedule): speed bounds from the exact per-DoF speed
-  // maxima; tests that never apply start at infinity.
+  // maxima of the segments in each window; tests that never apply start at infinity.
   const double inf = std::numeric_limits<double>::infinity();
   const size_t G = impl_->groups.size();
   Impl::Schedule S;
   {
-    Eigen::VectorXd qd_abs = Eigen::VectorXd::Zero(n);
-    for (int i = 0; i < n; ++i)
-      for (const auto& sg : traj.segments(i)) qd_abs[i] = std::max(qd_abs[i], segment_max_speed(sg));
-    const double vb = m.base.present ? std::hypot(qd_abs[na], qd_abs[na + 1]) : 0.0;
-    S.v.resize(G);
-    for (size_t g = 0; g < G; ++g) S.v[g] = impl_->group_speed(g, qd_abs, vb);
-    impl_->rates(qd_abs, S);
     S.step = dt;
+    // windowed speed bounds (see Schedule)
+    const long K = std::max(1L, static_cast<long>(std::ceil(T_end / S.window)));
+    S.qd_w.setZero(K, na + 1);
+    for (int i = 0; i < na; ++i)
+      for (const auto& sg : traj.segments(i)) {
+        const double vmax = segment_max_speed(sg);
+        const long w0 = std::clamp(static_cast<long>(std::floor(sg.t0 / S.window)), 0L, K - 1);
+        const long w1 = std::clamp(static_cast<long>(std::floor((sg.t0 + sg.duration) / S.window)), 0L, K - 1);
+        for (long w = w0; w <= w1; ++w) S.qd_w(w, i) = std::max(S.qd_w(w, i), vmax);
+      }
+    if (m.base.present) {
+      Eigen::VectorXd bx = Eigen::VectorXd::Zero(K), by = Eigen::VectorXd::Zero(K);
+      for (int a = 0; a < 2; ++a)
+        for (const auto& sg : traj.segments(na + a)) {
+          const double vmax = segment_max_speed(sg);
+          const long w0 = std::clamp(static_cast<long>(std::floor(sg.t0 / S.window)), 0L, K - 1);
+          const long w1 = std::clamp(static_cast<long>(std::floor((sg.t0 + sg.duration) / S.window)), 0L, K - 1);
+          for (long w = w0; w <= w1; ++w) (a ? by : bx)[w] = std::max((a ? by : bx)[w], vmax);
+        }
+      for (long w = 0; w < K; ++w) S.qd_w(w, na) = std::hypot(bx[w], by[w]);
+    }
     S.pp.assign(impl_->self_pairs.size(), 0.0);
     S.surf.assign(G, inf);
     if (scene)
@@ -813,7 +836,7 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
         if (gone) next = inf;
         if (next > t) continue;
         const double slack = (P.gc[g] - parts.centre[k]).norm() - (impl_->groups[g].radius + parts.rad[k]);
-        next = slack > 0 ? Impl::resume(t, slack, S.v[g]) : t;
+        next = slack > 0 ? impl_->resume_local(S, t, slack, -1, impl_->groups[g].pose_body, impl_->group_reach[g], true) : t;
         if (slack <= 0) bits |= 1u << k;
       }
       group_parts[g] = bits;

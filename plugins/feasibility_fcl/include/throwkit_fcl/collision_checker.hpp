@@ -35,8 +35,9 @@
 //
 // Skipped samples. Every test starts with a bounding-sphere test (per primitive, and per group
 // of the primitives one body carries). Where a sphere distance exceeds its test's threshold by
-// s, with v a bound of how fast that distance can shrink on this trajectory (point-speed bounds
-// as above; between two bodies only the joints between them count), the sphere test would reject
+// s, with v a bound of how fast that distance can shrink (point-speed bounds as above, from
+// each DoF's largest speed within 50 ms windows; between two bodies only the joints between them
+// count), the sphere test would reject
 // at every sample before t + s / v, so the checker does not evaluate it there; where the spheres
 // overlap but two primitives' inflated shapes are apart, their FCL distance (less 2 mm for FCL's
 // precision) is the slack. Samples at which nothing can fail are skipped outright (no forward
