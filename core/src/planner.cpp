@@ -179,8 +179,10 @@ ThrowQuery Planner::make_query(const Eigen::Vector3d& target, const Eigen::Vecto
 std::pair<double, double> Planner::reachable_distance_range(const ThrowQuery& query) const {
   const double az = std::atan2(query.box.center.y(), query.box.center.x());
   // The grid 0.2, 0.25, ..., 3.0 m (accumulated as before, so the same values); the range is its
-  // first and its last reachable point: scan up to the first, then down to the last, instead of
-  // proposing at every point (the points between are not needed).
+  // first and its last reachable point. At a fixed height and azimuth the reachable distances form
+  // one interval (a throw reaches every distance between two it reaches), so each end is found
+  // coarse to fine: every 5th grid point from that end inwards until one is reachable, then the
+  // 4 points before it (about 15 proposals instead of up to 57).
   double grid[64];
   int ng = 0;
   for (double d = 0.2; d <= 3.0 + 1e-9 && ng < 64; d += 0.05) grid[ng++] = d;
@@ -193,12 +195,27 @@ std::pair<double, double> Planner::reachable_distance_range(const ThrowQuery& qu
     }
     return false;
   };
-  int first = -1, last = -1;
-  for (int i = 0; i < ng && first < 0; ++i)
-    if (reachable(grid[i])) first = i;
+  // first reachable index in [lo, hi] scanning in direction dir (+1 up, -1 down), -1 if none
+  auto scan = [&](int from, int to, int dir) {
+    const int coarse = 5;
+    int prev = from - dir;  // last coarse point known unreachable
+    for (int i = from; dir > 0 ? i <= to : i >= to; i += dir * coarse) {
+      if (!reachable(grid[i])) {
+        prev = i;
+        continue;
+      }
+      for (int k = prev + dir; k != i; k += dir)  // refine between the last miss and this hit
+        if (reachable(grid[k])) return k;
+      return i;
+    }
+    // the points after the last coarse one
+    for (int k = prev + dir; dir > 0 ? k <= to : k >= to; k += dir)
+      if (reachable(grid[k])) return k;
+    return -1;
+  };
+  const int first = scan(0, ng - 1, +1);
   if (first < 0) return {-1.0, -1.0};
-  for (int i = ng - 1; i > first && last < 0; --i)
-    if (reachable(grid[i])) last = i;
+  int last = first < ng - 1 ? scan(ng - 1, first + 1, -1) : -1;
   if (last < 0) last = first;
   return {grid[first], grid[last]};
 }

@@ -178,6 +178,35 @@ TEST(Planner, RetimedApproachesKeepTheCartesianCap) {
   EXPECT_GT(both, 0);
 }
 
+// The reachable distance range of an infeasible reason (coarse-to-fine ends) against a full scan
+// of the same grid (0.2, 0.25, ..., 3.0 m) with the proposers, at seeded heights and azimuths.
+TEST(Planner, ReachableDistanceRangeMatchesAFullScan) {
+  auto& f = ball();
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> z(-0.4, 0.3), az(-M_PI, M_PI);
+  int with_range = 0;
+  for (int k = 0; k < 12; ++k) {
+    const double a = az(rng), h = z(rng);
+    ThrowQuery q = f.planner->make_query(Eigen::Vector3d(3.5 * std::cos(a), 3.5 * std::sin(a), h));
+    const auto got = f.planner->reachable_distance_range(q);
+    double lo = -1, hi = -1;
+    for (double d = 0.2; d <= 3.0 + 1e-9; d += 0.05) {
+      ThrowQuery t = q;
+      t.box.center = Eigen::Vector3d(d * std::cos(a), d * std::sin(a), h);
+      bool any = false;
+      for (const auto& fc : f.setup->feasibility)
+        if (fc->capabilities().proposes && !fc->propose(t).candidates.empty()) any = true;
+      if (!any) continue;
+      if (lo < 0) lo = d;
+      hi = d;
+    }
+    EXPECT_DOUBLE_EQ(got.first, lo) << "azimuth " << a << ", height " << h;
+    EXPECT_DOUBLE_EQ(got.second, hi) << "azimuth " << a << ", height " << h;
+    with_range += lo > 0;
+  }
+  EXPECT_GT(with_range, 3);
+}
+
 TEST(Planner, InfeasibleTargetSaysWhy) {
   auto& f = ball();
   ThrowPlan p = f.planner->plan(f.planner->make_query(Eigen::Vector3d(4.0, 0.0, -0.2)));
