@@ -124,7 +124,8 @@ void clear_spans(const Trajectory& traj, const RobotModel& model, const VerifyOp
                  double c_end, bool torque, bool cart, const Eigen::VectorXd& reach,
                  const std::vector<double>& times, std::vector<unsigned char>& need, RobotWorkspace& ws) {
   const int n = traj.dofs(), na = model.dof();
-  constexpr double kMinSamples = 6, kMaxSpan = 0.06;  // s
+  constexpr double kMinSamples = 6;  // samples: smaller spans are sampled, not bounded
+  constexpr double kMaxSpan = 0.06;  // s: longer spans are split first (narrower ranges)
   thread_local std::vector<double> bounds;
   bounds.clear();
   for (int i = 0; i < n; ++i)
@@ -146,7 +147,9 @@ void clear_spans(const Trajectory& traj, const RobotModel& model, const VerifyOp
       const auto& segs = traj.segments(i);
       const JerkSegment& sg = segs[cursor[static_cast<size_t>(i)]];
       double r[6];
-      segment_ranges(sg, std::max(0.0, ta - sg.t0), std::min(sg.duration, tb - sg.t0), r);
+      // local times clamped to the segment: past a DoF's last segment sample() holds its end
+      const double la = std::clamp(ta - sg.t0, 0.0, sg.duration), lb = std::clamp(tb - sg.t0, la, sg.duration);
+      segment_ranges(sg, la, lb, r);
       lo[i] = r[0], hi[i] = r[1], vlo[i] = r[2], vhi[i] = r[3], alo[i] = r[4], ahi[i] = r[5];
     }
     unsigned char left = bits;
