@@ -125,7 +125,7 @@ void clear_spans(const Trajectory& traj, const RobotModel& model, const VerifyOp
                  const std::vector<double>& times, std::vector<unsigned char>& need, RobotWorkspace& ws) {
   const int n = traj.dofs(), na = model.dof();
   constexpr double kMinSamples = 6;  // samples: smaller spans are sampled, not bounded
-  constexpr double kMaxSpan = 0.06;  // s: longer spans are split first (narrower ranges)
+  constexpr double kMaxSpan = 0.12;  // s: longer spans are split first (narrower ranges)
   thread_local std::vector<double> bounds;
   bounds.clear();
   for (int i = 0; i < n; ++i)
@@ -138,8 +138,9 @@ void clear_spans(const Trajectory& traj, const RobotModel& model, const VerifyOp
   std::vector<size_t> cursor(static_cast<size_t>(n), 0);
   size_t first = 0;  // first sample not before the current span
   auto clear = [&](double ta, double tb, unsigned char bit) {
-    for (size_t k = first; k < times.size() && times[k] <= tb; ++k)
-      if (times[k] >= ta) need[k] &= static_cast<unsigned char>(~bit);
+    const auto from = std::lower_bound(times.begin() + static_cast<std::ptrdiff_t>(first), times.end(), ta);
+    for (size_t k = static_cast<size_t>(from - times.begin()); k < times.size() && times[k] <= tb; ++k)
+      need[k] &= static_cast<unsigned char>(~bit);
   };
   // One span within a single segment of every DoF; bits still to clear.
   auto span = [&](auto& self, double ta, double tb, unsigned char bits) -> void {
