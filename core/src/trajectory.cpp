@@ -69,6 +69,33 @@ void Trajectory::sample(double t, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eige
   sample(t, q, qd, qdd, j);
 }
 
+void Trajectory::sample_hinted(double t, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd,
+                               Eigen::Ref<Eigen::VectorXd> qdd, int* hint) const {
+  const double tc = std::clamp(t, 0.0, duration_);
+  for (int i = 0; i < dofs(); ++i) {
+    const auto& segs = dofs_[i];
+    if (segs.empty()) {
+      q[i] = qd[i] = qdd[i] = 0;
+      continue;
+    }
+    int k = std::clamp(hint[i], 0, static_cast<int>(segs.size()) - 1);
+    if (segs[k].t0 > tc) {
+      k = find_segment(segs, tc);
+    } else {
+      // the last segment whose t0 <= tc, as find_segment's upper_bound gives
+      while (k + 1 < static_cast<int>(segs.size()) && !(tc < segs[k + 1].t0)) ++k;
+    }
+    hint[i] = k;
+    const JerkSegment& s = segs[k];
+    const double tau = std::clamp(tc - s.t0, 0.0, s.duration);
+    double p, v, a, j;
+    eval(s, tau, p, v, a, j);
+    q[i] = p;
+    qd[i] = v;
+    qdd[i] = a;
+  }
+}
+
 JointState Trajectory::state_at(double t) const {
   JointState s = JointState::zeros(dofs());
   sample(t, s.q, s.qd, s.qdd);

@@ -332,12 +332,14 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
     // Spans proven clear: per sample, whether torque / Cartesian speed need evaluating there.
     thread_local std::vector<unsigned char> need;  // bit 0: torque, bit 1: Cartesian
     need.assign(times.size(), 3);
+    thread_local std::vector<int> hint;  // per-DoF segment cursor for sample_hinted (mostly increasing times)
+    hint.assign(static_cast<size_t>(n), 0);
     // One sample: torque, then Cartesian speed; offers what it finds.
     auto at = [&](size_t k, unsigned char mask) {
       const unsigned char bits = need[k] & mask;
       if (!bits) return;
       const double t = times[k];
-      traj.sample(t, q, qd, qdd);
+      traj.sample_hinted(t, q, qd, qdd, hint.data());
       if (torque && (bits & 1)) {
         inverse_dynamics(model, ws, q.head(na), qd.head(na), qdd.head(na), tau, opt.payload_mass);
         for (int i = 0; i < na; ++i) {
@@ -382,7 +384,7 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
       for (size_t k = 0; k < times.size(); k += stride) {
         need[k] &= static_cast<unsigned char>(~2u);
         if (!cart || times[k] > c_end) continue;
-        traj.sample(times[k], q, qd, qdd);
+        traj.sample_hinted(times[k], q, qd, qdd, hint.data());
         double bound = 0;
         for (int i = 0; i < na; ++i) bound += reach[i] * std::abs(qd[i]);
         if (n == na + 2) bound += qd.tail<2>().norm();

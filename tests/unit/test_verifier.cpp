@@ -388,3 +388,34 @@ TEST(VerifierPanda, IntervalBoundsSameOutcome) {
   EXPECT_GT(counts[0], 20);
   EXPECT_GT(counts[2], 20);
 }
+
+// Trajectory::sample_hinted (the verifier's sampler) against Trajectory::sample: the same values,
+// bit for bit, for increasing times, a random order, and times outside [0, duration].
+TEST(Trajectory, SampleHintedEqualsSample) {
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> J(-30.0, 30.0), A(-2.0, 2.0), D(0.01, 0.3), U(0, 1);
+  for (int trial = 0; trial < 50; ++trial) {
+    Builder b(kReady, 0.5);
+    for (int i = 0; i < 7; ++i) {
+      std::vector<Piece> ps;
+      const int pieces = 1 + trial % 5;
+      for (int k = 0; k < pieces; ++k) ps.push_back({J(rng), D(rng)});
+      b.joint(i, {kReady[i], 0, A(rng)}, ps);
+    }
+    const Trajectory t = b.make();
+    std::vector<double> times;
+    for (double x = -0.01; x < t.duration() + 0.02; x += 7e-4) times.push_back(x);
+    for (int k = 0; k < 300; ++k) times.push_back((1.2 * U(rng) - 0.1) * t.duration());
+    std::vector<int> hint(7, 0);
+    Eigen::VectorXd q(7), qd(7), qdd(7), q2(7), qd2(7), qdd2(7);
+    for (double x : times) {
+      t.sample(x, q, qd, qdd);
+      t.sample_hinted(x, q2, qd2, qdd2, hint.data());
+      for (int i = 0; i < 7; ++i) {
+        ASSERT_EQ(q[i], q2[i]) << "trial " << trial << " t " << x << " dof " << i;
+        ASSERT_EQ(qd[i], qd2[i]) << "trial " << trial << " t " << x << " dof " << i;
+        ASSERT_EQ(qdd[i], qdd2[i]) << "trial " << trial << " t " << x << " dof " << i;
+      }
+    }
+  }
+}

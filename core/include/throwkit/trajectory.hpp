@@ -40,6 +40,11 @@ class Trajectory {
   void sample(double t, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd,
               Eigen::Ref<Eigen::VectorXd> qdd, Eigen::Ref<Eigen::VectorXd> jerk) const;
   JointState state_at(double t) const;
+  /// sample() for increasing times: `hint` (dofs() entries, start at 0) keeps each DoF's segment
+  /// index between calls, so the search walks forward instead of bisecting. Any t is allowed (a
+  /// t before a hint's segment restarts that DoF's search); the result is sample()'s.
+  void sample_hinted(double t, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd,
+                     Eigen::Ref<Eigen::VectorXd> qdd, int* hint) const;
 
   /// Segments of DoF i, contiguous from t = 0 to duration().
   const std::vector<JerkSegment>& segments(int i) const { return dofs_[i]; }

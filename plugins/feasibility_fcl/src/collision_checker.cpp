@@ -862,10 +862,11 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
     }
     return r;
   };
+  std::vector<int> hint(static_cast<size_t>(n), 0);  // segment cursors: the grid is increasing
   double next_due = 0;  // no group test can fail before this time: samples before it are skipped
   auto at = [&](double t) -> Result {
     if (t < next_due) return Result{};
-    traj.sample(t, q, qd, qdd);
+    traj.sample_hinted(t, q, qd, qdd, hint.data());
     Eigen::Vector3d shift = Eigen::Vector3d::Zero();
     if (m.base.present) shift.head<2>() = q.segment<2>(na) - q0.segment<2>(na);
     ++count;
