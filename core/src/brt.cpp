@@ -472,10 +472,33 @@ double Brt::speed_lower_bound(double d_lo, double d_hi, int iz, double gamma) co
   return bound_from_nodes(ig, ng, fg - ig, node_w);
 }
 
+template <class F>
+void Brt::for_stencil_bins(double dd, int nd, int iz, int ig, F&& f) const {
+  const int ng = ng_, nv = nv_;
+  for (int row = 0; row < 2; ++row)
+    for (int c = 0; c < 4; ++c) {
+      const int jg = ig - 1 + c;
+      if (jg < 0 || jg > ng - 1) continue;
+      const std::size_t node = static_cast<std::size_t>(iz + row) * ng + jg;
+      const Node* n = &index_[node * nv];
+      const int m0 = runs_[2 * node], m1 = runs_[2 * node + 1];
+      if (m0 >= nv) continue;
+      int lo = m0, hi = m0;
+      for (int k = 0; k < nd; ++k) {
+        const double a = std::max(k * dd - 1e-9, static_cast<double>(n[m0].d));
+        const double b = std::min((k + 1) * dd + 1e-9, static_cast<double>(n[m1].d));
+        if (!(a <= b)) continue;
+        while (lo + 1 <= m1 && n[lo + 1].d <= a) ++lo;
+        while (hi < m1 && n[hi].d < b) ++hi;
+        f(row * 4 + c, n, m0, m1, lo, hi, k);
+      }
+    }
+}
+
 void Brt::speed_lower_bounds(double dd, int nd, int iz, double gamma, double* out) const {
   const double inf = std::numeric_limits<double>::infinity();
   const BrtIndexGrid& g = params_.index;
-  const int ng = ng_, nv = nv_;
+  const int ng = ng_;
   if (nd <= 0) return;
   if (!(dd > 0) || iz < 0 || iz > nz_ - 2 || !std::isfinite(gamma)) {
     std::fill(out, out + nd, 0.0);
@@ -490,28 +513,13 @@ void Brt::speed_lower_bounds(double dd, int nd, int iz, double gamma, double* ou
   // Per node of the interpolation (2 rows x columns ig-1..ig+2): the bounds for every bin, by
   // pointers that only move forwards as the bins advance.
   std::vector<Wb> nb(static_cast<std::size_t>(8) * nd);
-  for (int row = 0; row < 2; ++row)
-    for (int c = 0; c < 4; ++c) {
-      const int jg = ig - 1 + c;
-      if (jg < 0 || jg > ng - 1) continue;
-      const std::size_t node = static_cast<std::size_t>(iz + row) * ng + jg;
-      const Node* n = &index_[node * nv];
-      const int m0 = runs_[2 * node], m1 = runs_[2 * node + 1];
-      if (m0 >= nv) continue;
-      int lo = m0, hi = m0;
-      for (int k = 0; k < nd; ++k) {
-        const double a = std::max(k * dd - 1e-9, static_cast<double>(n[m0].d));
-        const double b = std::min((k + 1) * dd + 1e-9, static_cast<double>(n[m1].d));
-        if (!(a <= b)) continue;
-        while (lo + 1 <= m1 && n[lo + 1].d <= a) ++lo;
-        while (hi < m1 && n[hi].d < b) ++hi;
-        const double vlo = g.speed_min + lo * g.speed_step, vhi = g.speed_min + hi * g.speed_step;
-        Wb& w = nb[(row * 4 + c) * static_cast<std::size_t>(nd) + k];
-        w.reach = true;
-        w.wmax = 1.0 / (vlo * vlo);
-        w.wmin = 1.0 / (vhi * vhi);
-      }
-    }
+  for_stencil_bins(dd, nd, iz, ig, [&](int slot, const Node*, int, int, int lo, int hi, int k) {
+    const double vlo = g.speed_min + lo * g.speed_step, vhi = g.speed_min + hi * g.speed_step;
+    Wb& w = nb[slot * static_cast<std::size_t>(nd) + k];
+    w.reach = true;
+    w.wmax = 1.0 / (vlo * vlo);
+    w.wmin = 1.0 / (vhi * vhi);
+  });
   for (int k = 0; k < nd; ++k) {
     auto node_w = [&](int row, int jg) { return nb[(row * 4 + (jg - ig + 1)) * static_cast<std::size_t>(nd) + k]; };
     out[k] = bound_from_nodes(ig, ng, fg - ig, node_w);
@@ -520,7 +528,7 @@ void Brt::speed_lower_bounds(double dd, int nd, int iz, double gamma, double* ou
 
 void Brt::landing_possible(double dd, int nd, int iz, double gamma, std::uint8_t* out) const {
   const BrtIndexGrid& g = params_.index;
-  const int ng = ng_, nv = nv_;
+  const int ng = ng_;
   if (nd <= 0) return;
   std::fill(out, out + nd, std::uint8_t{1});
   if (!(dd > 0) || iz < 0 || iz > nz_ - 2 || !std::isfinite(gamma)) return;
@@ -535,32 +543,17 @@ void Brt::landing_possible(double dd, int nd, int iz, double gamma, std::uint8_t
     double rd0 = 0, rd1 = 0, zd0 = 0, zd1 = 0;
   };
   std::vector<Range> nr(static_cast<std::size_t>(8) * nd);
-  for (int row = 0; row < 2; ++row)
-    for (int c = 0; c < 4; ++c) {
-      const int jg = ig - 1 + c;
-      if (jg < 0 || jg > ng - 1) continue;
-      const std::size_t node = static_cast<std::size_t>(iz + row) * ng + jg;
-      const Node* n = &index_[node * nv];
-      const int m0 = runs_[2 * node], m1 = runs_[2 * node + 1];
-      if (m0 >= nv) continue;
-      int lo = m0, hi = m0;
-      for (int k = 0; k < nd; ++k) {
-        const double a = std::max(k * dd - 1e-9, static_cast<double>(n[m0].d));
-        const double b = std::min((k + 1) * dd + 1e-9, static_cast<double>(n[m1].d));
-        if (!(a <= b)) continue;
-        while (lo + 1 <= m1 && n[lo + 1].d <= a) ++lo;
-        while (hi < m1 && n[hi].d < b) ++hi;
-        Range& r = nr[(row * 4 + c) * static_cast<std::size_t>(nd) + k];
-        r.reach = true;
-        const int first = std::max(m0, lo - 1);  // (an inversion at a = n[m1].d mixes m1 - 1 and m1)
-        r.rd0 = r.rd1 = n[first].lrd;
-        r.zd0 = r.zd1 = n[first].lzd;
-        for (int m = first + 1; m <= std::min(hi + 1, m1); ++m) {
-          r.rd0 = std::min(r.rd0, static_cast<double>(n[m].lrd)), r.rd1 = std::max(r.rd1, static_cast<double>(n[m].lrd));
-          r.zd0 = std::min(r.zd0, static_cast<double>(n[m].lzd)), r.zd1 = std::max(r.zd1, static_cast<double>(n[m].lzd));
-        }
-      }
+  for_stencil_bins(dd, nd, iz, ig, [&](int slot, const Node* n, int m0, int m1, int lo, int hi, int k) {
+    Range& r = nr[slot * static_cast<std::size_t>(nd) + k];
+    r.reach = true;
+    const int first = std::max(m0, lo - 1);  // (an inversion at a = n[m1].d mixes m1 - 1 and m1)
+    r.rd0 = r.rd1 = n[first].lrd;
+    r.zd0 = r.zd1 = n[first].lzd;
+    for (int m = first + 1; m <= std::min(hi + 1, m1); ++m) {
+      r.rd0 = std::min(r.rd0, static_cast<double>(n[m].lrd)), r.rd1 = std::max(r.rd1, static_cast<double>(n[m].lrd));
+      r.zd0 = std::min(r.zd0, static_cast<double>(n[m].lzd)), r.zd1 = std::max(r.zd1, static_cast<double>(n[m].lzd));
     }
+  });
   const LandingSet& L = params_.landing;
   const double slack = 1e-9;  // interpolation round-off, far above double precision
   const double th_lo = L.min_descent(0.0) - 1e-12 - slack, th_hi = L.max_descent + 1e-12 + slack;

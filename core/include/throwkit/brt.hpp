@@ -242,6 +242,12 @@ class Brt {
     float d, t, lrd, lzd;  // landing distance, flight time, landing velocity; d = NaN: no landing
   };
   double node_speed(int iz, int ig, double dist, int* seg) const;
+  // For each node of the gamma stencil (rows iz, iz+1; columns ig-1..ig+2: slot row*4 + c) and
+  // each distance bin k (width dd) that the node's landing distances reach: f(slot, nodes, m0,
+  // m1, lo, hi, k), [lo, hi] the speed indices an inversion within the bin lies between (used by
+  // speed_lower_bounds and landing_possible; defined in brt.cpp).
+  template <class F>
+  void for_stencil_bins(double dd, int nd, int iz, int ig, F&& f) const;
   RequiredSpeed query(double r, double z, double gamma, bool edges) const;
 
   BrtParams params_;
