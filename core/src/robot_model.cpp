@@ -8,6 +8,8 @@
 // frame. Links with no moving ancestor belong to the fixed base (body -1).
 #include "throwkit/robot_model.hpp"
 
+#include "joint_axis.hpp"
+
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
@@ -397,11 +399,8 @@ namespace {
 // R0 * Rot(axis, q). For an axis along +-x, +-y or +-z (every URDF joint of the shipped robots)
 // the product is two column combinations and one copy; other axes go through AngleAxis.
 inline Eigen::Matrix3d joint_rotation(const Eigen::Matrix3d& R0, const Eigen::Vector3d& axis, double q) {
-  int a = -1;
-  if (axis.x() == 0 && axis.y() == 0) a = 2;
-  else if (axis.y() == 0 && axis.z() == 0) a = 0;
-  else if (axis.z() == 0 && axis.x() == 0) a = 1;
-  if (a < 0 || std::abs(axis[a]) != 1.0) return R0 * Eigen::AngleAxisd(q, axis).toRotationMatrix();
+  const int a = detail::coordinate_axis(axis);
+  if (a < 0) return R0 * Eigen::AngleAxisd(q, axis).toRotationMatrix();
   const double sq = axis[a] > 0 ? q : -q;
   const double c = std::cos(sq), s = std::sin(sq);
   const int i = (a + 1) % 3, j = (a + 2) % 3;  // rotation in the (i, j) plane

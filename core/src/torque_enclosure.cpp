@@ -10,6 +10,8 @@
 
 #include "throwkit/robot_model.hpp"
 
+#include "joint_axis.hpp"
+
 namespace throwkit {
 
 namespace {
@@ -86,11 +88,8 @@ bool torque_enclosure(const RobotModel& model, const Eigen::Ref<const Eigen::Vec
   for (int i = 0; i < n; ++i) {
     const Body& b = model.bodies[static_cast<size_t>(i)];
     // joint axis along +-x, +-y or +-z only (see joint_rotation in robot_model.cpp)
-    int ax = -1;
-    if (b.axis.x() == 0 && b.axis.y() == 0) ax = 2;
-    else if (b.axis.y() == 0 && b.axis.z() == 0) ax = 0;
-    else if (b.axis.z() == 0 && b.axis.x() == 0) ax = 1;
-    if (ax < 0 || std::abs(b.axis[ax]) != 1.0 || !(q_hi[i] >= q_lo[i]) || q_hi[i] - q_lo[i] > 1.0) return false;
+    const int ax = detail::coordinate_axis(b.axis);
+    if (ax < 0 || !(q_hi[i] >= q_lo[i]) || q_hi[i] - q_lo[i] > 1.0) return false;
     const Iv qi = b.axis[ax] > 0 ? Iv{q_lo[i], q_hi[i]} : Iv{-q_hi[i], -q_lo[i]};
     Iv c, s;
     cos_sin(qi, c, s);

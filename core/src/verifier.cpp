@@ -334,6 +334,13 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
     need.assign(times.size(), 3);
     thread_local std::vector<int> hint;  // per-DoF segment cursor for sample_hinted (mostly increasing times)
     hint.assign(static_cast<size_t>(n), 0);
+    // The pre-test's bound of the tool speed at the sampled qd.
+    auto reach_bound = [&] {
+      double bound = 0;
+      for (int i = 0; i < na; ++i) bound += reach[i] * std::abs(qd[i]);
+      if (n == na + 2) bound += qd.tail<2>().norm();
+      return bound;
+    };
     // One sample: torque, then Cartesian speed; offers what it finds.
     auto at = [&](size_t k, unsigned char mask) {
       const unsigned char bits = need[k] & mask;
@@ -351,10 +358,7 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
         }
       }
       if (cart && t <= c_end && (bits & 2)) {
-        double bound = 0;
-        for (int i = 0; i < na; ++i) bound += reach[i] * std::abs(qd[i]);
-        if (n == na + 2) bound += qd.tail<2>().norm();
-        if (bound * (1 + 1e-12) + 1e-12 <= cart_skip) return;  // torque was checked above
+        if (reach_bound() * (1 + 1e-12) + 1e-12 <= cart_skip) return;  // torque was checked above
         jacobian(model, ws, q.head(na), J);
         Eigen::Vector3d v = J.topRows<3>() * qd.head(na);
         if (n == na + 2) v.head<2>() += qd.tail<2>();  // base translation carries the arm
@@ -385,9 +389,7 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
         need[k] &= static_cast<unsigned char>(~2u);
         if (!cart || times[k] > c_end) continue;
         traj.sample_hinted(times[k], q, qd, qdd, hint.data());
-        double bound = 0;
-        for (int i = 0; i < na; ++i) bound += reach[i] * std::abs(qd[i]);
-        if (n == na + 2) bound += qd.tail<2>().norm();
+        const double bound = reach_bound();
         if (bound * (1 + 1e-12) + 1e-12 > cart_skip) order.emplace_back(bound, k);
       }
       std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
