@@ -81,6 +81,20 @@ struct Builder {
   Trajectory make() const { return build(start, pieces); }
 };
 
+using Uniform = std::uniform_real_distribution<double>;
+
+/// A seeded random motion from the ready pose: every joint starts at rest with a random
+/// acceleration A and follows `pieces` constant-jerk pieces (jerk J, duration D), then holds.
+Trajectory random_motion(std::mt19937& rng, double hold, int pieces, Uniform& J, Uniform& A, Uniform& D) {
+  Builder b(kReady, hold);
+  for (int i = 0; i < 7; ++i) {
+    std::vector<Piece> ps;
+    for (int k = 0; k < pieces; ++k) ps.push_back({J(rng), D(rng)});
+    b.joint(i, {kReady[i], 0, A(rng)}, ps);
+  }
+  return b.make();
+}
+
 }  // namespace
 
 TEST(VerifierPanda, ValidTrajectoryPasses) {
@@ -263,16 +277,10 @@ TEST(VerifierPanda, CartesianSpeedFirstCrossing) {
 TEST(VerifierPanda, CartesianPrefilterSameOutcome) {
   const RobotModel& m = panda();
   std::mt19937 rng(42);
-  std::uniform_real_distribution<double> J(-30.0, 30.0), A(-2.0, 2.0), D(0.05, 0.25);
+  Uniform J(-30.0, 30.0), A(-2.0, 2.0), D(0.05, 0.25);
   int cart = 0, none = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    Builder b(kReady, 0.6);
-    for (int i = 0; i < 7; ++i) {
-      std::vector<Piece> ps;
-      for (int k = 0; k < 3; ++k) ps.push_back({J(rng), D(rng)});
-      b.joint(i, {kReady[i], 0, A(rng)}, ps);
-    }
-    const Trajectory t = b.make();
+    const Trajectory t = random_motion(rng, 0.6, 3, J, A, D);
     VerifyOptions fast, plain;
     fast.payload_mass = plain.payload_mass = 0.06;
     plain.cartesian_prefilter = false;
@@ -356,17 +364,11 @@ TEST(VerifierPanda, IntervalBoundsSameOutcome) {
   RobotModel m = panda();
   const Eigen::VectorXd tau_max = m.limits.tau_max;
   std::mt19937 rng(4242);
-  std::uniform_real_distribution<double> J(-12.0, 12.0), A(-2.0, 2.0), D(0.05, 0.25), S(0.2, 0.4);
+  Uniform J(-12.0, 12.0), A(-2.0, 2.0), D(0.05, 0.25), S(0.2, 0.4);
   int counts[3] = {0, 0, 0};  // torque first, other first, none
   for (int trial = 0; trial < 300; ++trial) {
     m.limits.tau_max = S(rng) * tau_max;  // per trial, so that some pass and some fail
-    Builder b(kReady, 0.8);
-    for (int i = 0; i < 7; ++i) {
-      std::vector<Piece> ps;
-      for (int k = 0; k < 3; ++k) ps.push_back({J(rng), D(rng)});
-      b.joint(i, {kReady[i], 0, A(rng)}, ps);
-    }
-    const Trajectory t = b.make();
+    const Trajectory t = random_motion(rng, 0.8, 3, J, A, D);
     VerifyOptions fast, plain;
     fast.payload_mass = plain.payload_mass = 0.06;
     plain.interval_bounds = false;
@@ -393,16 +395,9 @@ TEST(VerifierPanda, IntervalBoundsSameOutcome) {
 // bit for bit, for increasing times, a random order, and times outside [0, duration].
 TEST(Trajectory, SampleHintedEqualsSample) {
   std::mt19937 rng(99);
-  std::uniform_real_distribution<double> J(-30.0, 30.0), A(-2.0, 2.0), D(0.01, 0.3), U(0, 1);
+  Uniform J(-30.0, 30.0), A(-2.0, 2.0), D(0.01, 0.3), U(0, 1);
   for (int trial = 0; trial < 50; ++trial) {
-    Builder b(kReady, 0.5);
-    for (int i = 0; i < 7; ++i) {
-      std::vector<Piece> ps;
-      const int pieces = 1 + trial % 5;
-      for (int k = 0; k < pieces; ++k) ps.push_back({J(rng), D(rng)});
-      b.joint(i, {kReady[i], 0, A(rng)}, ps);
-    }
-    const Trajectory t = b.make();
+    const Trajectory t = random_motion(rng, 0.5, 1 + trial % 5, J, A, D);
     std::vector<double> times;
     for (double x = -0.01; x < t.duration() + 0.02; x += 7e-4) times.push_back(x);
     for (int k = 0; k < 300; ++k) times.push_back((1.2 * U(rng) - 0.1) * t.duration());
