@@ -196,26 +196,29 @@ struct SequenceScene::Impl {
     tool_body.mass = poses.tool_mass;
     tool_body.grasp = Eigen::Translation3d(0, 0, 0.5 * tool_body.size.z()) * Eigen::Isometry3d::Identity();
     object_on_cup = pneumatic_object(setup.object, tool);
-    fcl_check::Params prm;
-    prm.check_flight = false;
-    auto add = [&](const std::string& name, const Environment& env, bool self) {
-      fcl_check::Params q = prm;
-      q.check_self = self;
-      Box b;
-      b.name = name;
-      b.bare = std::make_unique<fcl_check::CollisionChecker>(robot, nullptr, env, q);
-      b.tool = std::make_unique<fcl_check::CollisionChecker>(robot, &tool_body, env, q);
-      b.object = std::make_unique<fcl_check::CollisionChecker>(robot, &object_on_cup, env, q);
-      boxes.push_back(std::move(b));
-    };
-    add("mounting surface", setup.config.env, true);
+    add_box("mounting surface", setup.config.env, true);
     for (const auto& o : poses.obstacles) {
       Environment e = setup.config.env;
       e.mounting.type = MountingSurface::Type::Box;
       e.mounting.box_center = o.center;
       e.mounting.box_size = o.size;
-      add("obstacle '" + o.name + "'", e, false);
+      add_box("obstacle '" + o.name + "'", e, false);
     }
+  }
+
+  // One scene box: its checkers for the bare arm, with the tool, and with tool and object
+  // (self collisions only for the first box); returns its index into `boxes`.
+  int add_box(const std::string& name, const Environment& env, bool self) {
+    fcl_check::Params q;
+    q.check_flight = false;
+    q.check_self = self;
+    Box b;
+    b.name = name;
+    b.bare = std::make_unique<fcl_check::CollisionChecker>(robot, nullptr, env, q);
+    b.tool = std::make_unique<fcl_check::CollisionChecker>(robot, &tool_body, env, q);
+    b.object = std::make_unique<fcl_check::CollisionChecker>(robot, &object_on_cup, env, q);
+    boxes.push_back(std::move(b));
+    return static_cast<int>(boxes.size()) - 1;
   }
 
   static std::string why(const fcl_check::Result& r, const std::string& box) {
@@ -238,16 +241,7 @@ struct SequenceScene::Impl {
     e.mounting.type = MountingSurface::Type::Box;
     e.mounting.box_center = T.translation();
     e.mounting.box_size = T.linear().cwiseAbs() * body.size;
-    fcl_check::Params q;
-    q.check_flight = false;
-    q.check_self = false;
-    Box b;
-    b.name = name;
-    b.bare = std::make_unique<fcl_check::CollisionChecker>(robot, nullptr, e, q);
-    b.tool = std::make_unique<fcl_check::CollisionChecker>(robot, &tool_body, e, q);
-    b.object = std::make_unique<fcl_check::CollisionChecker>(robot, &object_on_cup, e, q);
-    boxes.push_back(std::move(b));
-    return static_cast<int>(boxes.size()) - 1;
+    return add_box(name, e, false);
   }
   bool skip(size_t i, bool tr, bool orr) const {
     return (static_cast<int>(i) == resting_tool && !tr) || (static_cast<int>(i) == resting_object && !orr);
