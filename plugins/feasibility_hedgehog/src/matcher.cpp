@@ -17,6 +17,20 @@
 namespace throwkit::hedgehog {
 namespace {
 
+// The full turn (0, +2 pi or -2 pi, tried in that order) that brings joint 1 at q1 within its
+// limits; NaN when none does.
+double joint1_turn(const RobotModel& model, double q1) {
+  for (double k2 : {0.0, 2 * M_PI, -2 * M_PI})
+    if (q1 + k2 >= model.limits.q_min[0] && q1 + k2 <= model.limits.q_max[0]) return k2;
+  return std::numeric_limits<double>::quiet_NaN();
+}
+bool joint1_reachable(const RobotModel& model, double q1) { return !std::isnan(joint1_turn(model, q1)); }
+// q1 turned into joint 1's limits when a full turn gets it there; else q1 unchanged.
+double joint1_wrapped(const RobotModel& model, double q1) {
+  const double k2 = joint1_turn(model, q1);
+  return std::isnan(k2) ? q1 : q1 + k2;
+}
+
 double wrap_pi(double a) {
   a = std::fmod(a + M_PI, 2 * M_PI);
   if (a < 0) a += 2 * M_PI;
@@ -372,12 +386,7 @@ bool close_table_entry(const Hedgehog& hh, const MatchTable& T, const RobotModel
   const int ig = pd.cell % ng, ip = (pd.cell / ng) % nphi;
   const double phi = P.phi_at(ip), gamma = P.gamma_at(ig);
   q = Eigen::Map<const Eigen::VectorXd>(T.q.data() + gi * n, n);
-  q[0] += j1sign * pd.alpha;
-  for (double k2 : {0.0, 2 * M_PI, -2 * M_PI})
-    if (q[0] + k2 >= model.limits.q_min[0] && q[0] + k2 <= model.limits.q_max[0]) {
-      q[0] += k2;
-      break;
-    }
+  q[0] = joint1_wrapped(model, q[0] + j1sign * pd.alpha);
   const Eigen::Vector3d u = cell_direction(e.azimuth + pd.alpha, phi, gamma);
   // Joint 1 turned by alpha turns the tool position and the velocity Jacobian about z.
   const Eigen::Matrix3d Rz = Eigen::AngleAxisd(pd.alpha, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -465,11 +474,7 @@ ProposalResult match_table_exact(const Hedgehog& hh, const MatchTable& T, const 
           // World rotation alpha: azimuth of w after rotation = azB.
           pd.alpha = wrap_pi(azB - e.azimuth - w_az_off);
           const Eigen::Map<const Eigen::VectorXd> q0 = hh.q(e);
-          double q1 = q0[0] + j1sign * pd.alpha;
-          bool ok = false;
-          for (double k2 : {0.0, 2 * M_PI, -2 * M_PI})
-            if (q1 + k2 >= model.limits.q_min[0] && q1 + k2 <= model.limits.q_max[0]) ok = true;
-          if (!ok) { ++n_limit; continue; }
+          if (!joint1_reachable(model, q0[0] + j1sign * pd.alpha)) { ++n_limit; continue; }
           double w = std::sqrt(rho * rho + pd.d * pd.d + 2 * rho * pd.d * std::cos(phi));
           pd.base_shift = (rhoB - w) * Eigen::Vector2d(std::cos(azB), std::sin(azB));
           pd.margin = e.speed - pd.guess;
@@ -781,11 +786,7 @@ ProposalResult match_direct(const Hedgehog& hh, const RobotModel& model, const F
           // World rotation alpha: azimuth of w after rotation = azB.
           pd.alpha = wrap_pi(azB - e.azimuth - w_az_off);
           const Eigen::Map<const Eigen::VectorXd> q0 = hh.q(e);
-          double q1 = q0[0] + j1sign * pd.alpha;
-          bool ok = false;
-          for (double k2 : {0.0, 2 * M_PI, -2 * M_PI})
-            if (q1 + k2 >= model.limits.q_min[0] && q1 + k2 <= model.limits.q_max[0]) ok = true;
-          if (!ok) { ++n_limit; continue; }
+          if (!joint1_reachable(model, q0[0] + j1sign * pd.alpha)) { ++n_limit; continue; }
           if (mobile) {
             double w = std::sqrt(rho * rho + pd.d * pd.d + 2 * rho * pd.d * std::cos(phi));
             pd.base_shift = (rhoB - w) * Eigen::Vector2d(std::cos(azB), std::sin(azB));
@@ -815,12 +816,7 @@ ProposalResult match_direct(const Hedgehog& hh, const RobotModel& model, const F
     const int ig = pd.cell % ng, ip = (pd.cell / ng) % nphi;
     const double phi = P.phi_at(ip), gamma = P.gamma_at(ig);
     Eigen::VectorXd q = hh.q(e);
-    q[0] += j1sign * pd.alpha;
-    for (double k2 : {0.0, 2 * M_PI, -2 * M_PI})
-      if (q[0] + k2 >= model.limits.q_min[0] && q[0] + k2 <= model.limits.q_max[0]) {
-        q[0] += k2;
-        break;
-      }
+    q[0] = joint1_wrapped(model, q[0] + j1sign * pd.alpha);
     const Eigen::Vector3d u = cell_direction(e.azimuth + pd.alpha, phi, gamma);
     // Gripper rule: palm check, then turn the last joint so the velocity lies in the tool x-z plane.
     if (mp.gripper_rule) {
