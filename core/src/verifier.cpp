@@ -305,14 +305,13 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
     thread_local std::vector<double> times;
     times.clear();
     if (!(opt.dt > 0)) throw Error("verify: VerifyOptions.dt must be > 0");
-    for (double t = 0; t < t_end; t += opt.dt) times.push_back(t);
-    times.push_back(t_end);
-    const auto grid_end = static_cast<std::ptrdiff_t>(times.size());  // the grid is sorted already
-    for (int i = 0; i < n; ++i)
-      for (const auto& s : traj.segments(i))
-        if (s.t0 <= t_end) times.push_back(s.t0);
-    std::sort(times.begin() + grid_end, times.end());
-    std::inplace_merge(times.begin(), times.begin() + grid_end, times.end());
+    // grid times k dt (products, not a running sum: no drift, and any grid sample is known
+    // without the others)
+    if (!std::isfinite(t_end)) throw Error("verify: trajectory duration " + std::to_string(t_end) + " s is not finite");
+    auto grid_time = [&](long k) { return static_cast<double>(k) * opt.dt; };
+    long grid_n = static_cast<long>(std::ceil(t_end / opt.dt));  // exactly: k dt < t_end for k < grid_n
+    while (grid_n > 0 && !(grid_time(grid_n - 1) < t_end)) --grid_n;
+    while (grid_time(grid_n) < t_end) ++grid_n;
     RobotWorkspace ws(model);
     Eigen::VectorXd q(n), qd(n), qdd(n), tau(na);
     Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, na);
@@ -328,10 +327,6 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
         s += model.bodies[static_cast<size_t>(i)].parent_to_joint.translation().norm();
       }
     }
-    const double cart_skip = opt.cartesian_prefilter ? model.cartesian.max_speed + opt.tolerance : -1.0;
-    // Spans proven clear: per sample, whether torque / Cartesian speed need evaluating there.
-    thread_local std::vector<unsigned char> need;  // bit 0: torque, bit 1: Cartesian
-    need.assign(times.size(), 3);
     thread_local std::vector<int> hint;  // per-DoF segment cursor for sample_hinted (mostly increasing times)
     hint.assign(static_cast<size_t>(n), 0);
     // The pre-test's bound of the tool speed at the sampled qd.
@@ -341,6 +336,67 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
       if (n == na + 2) bound += qd.tail<2>().norm();
       return bound;
     };
+    const double cart_skip = opt.cartesian_prefilter ? model.cartesian.max_speed + opt.tolerance : -1.0;
+    // The tool speed at the sampled state.
+    auto tool_speed = [&] {
+      jacobian(model, ws, q.head(na), J);
+      Eigen::Vector3d v = J.topRows<3>() * qd.head(na);
+      if (n == na + 2) v.head<2>() += qd.tail<2>();  // base translation carries the arm
+      return v.norm();
+    };
+    // First found (not earliest): probe the tool speed first at the few grid samples where the
+    // pre-test bound is largest among every kProbeStride-th (joint speeds only, per segment). A
+    // time-optimal approach that breaks the cap usually does so there, and is then rejected for a
+    // Jacobian or two instead of the full pass below. A probed sample is a sample of the grid, so
+    // a violation found is one the full pass could report; when none is found, the full pass
+    // runs as if there were no probe.
+    if (!opt.earliest && cart) {
+      constexpr long kProbeStride = 32;
+      constexpr int kProbes = 3;
+      std::pair<double, long> top[kProbes];
+      for (auto& x : top) x = {-1.0, 0};  // (bound, grid index); -1: none
+      for (long k = 0; k < grid_n; k += kProbeStride) {
+        const double t = grid_time(k);
+        if (t > c_end) break;
+        double b = 0, bx = 0, by = 0;
+        for (int i = 0; i < n; ++i) {
+          const auto& segs = traj.segments(i);
+          if (segs.empty()) continue;
+          int& c = hint[static_cast<size_t>(i)];
+          while (c + 1 < static_cast<int>(segs.size()) && !(t < segs[static_cast<size_t>(c + 1)].t0)) ++c;
+          const JerkSegment& sg = segs[static_cast<size_t>(c)];
+          const double tau_s = std::clamp(t - sg.t0, 0.0, sg.duration);
+          const double v = sg.v0 + tau_s * (sg.a0 + 0.5 * sg.j * tau_s);
+          if (i < na) b += reach[i] * std::abs(v);
+          else (i == na ? bx : by) = v;
+        }
+        std::pair<double, long> cand{b + std::hypot(bx, by), k};
+        for (int r = 0; r < kProbes; ++r)
+          if (cand.first > top[r].first) std::swap(cand, top[r]);
+      }
+      hint.assign(static_cast<size_t>(n), 0);
+      for (int r = 0; r < kProbes && !e.v; ++r) {
+        if (top[r].first < 0 || !(top[r].first * (1 + 1e-9) + 1e-12 > cart_skip)) break;
+        const double t = grid_time(top[r].second);
+        traj.sample_hinted(t, q, qd, qdd, hint.data());
+        const double sp = tool_speed();
+        if (sp > model.cartesian.max_speed + opt.tolerance)
+          e.offer("cartesian_speed", -1, t, sp, model.cartesian.max_speed);
+      }
+      if (e.v) return e.v;
+      hint.assign(static_cast<size_t>(n), 0);
+    }
+    for (long k = 0; k < grid_n; ++k) times.push_back(grid_time(k));
+    times.push_back(t_end);
+    const auto grid_end = static_cast<std::ptrdiff_t>(times.size());  // the grid is sorted already
+    for (int i = 0; i < n; ++i)
+      for (const auto& s : traj.segments(i))
+        if (s.t0 <= t_end) times.push_back(s.t0);
+    std::sort(times.begin() + grid_end, times.end());
+    std::inplace_merge(times.begin(), times.begin() + grid_end, times.end());
+    // Spans proven clear: per sample, whether torque / Cartesian speed need evaluating there.
+    thread_local std::vector<unsigned char> need;  // bit 0: torque, bit 1: Cartesian
+    need.assign(times.size(), 3);
     // One sample: torque, then Cartesian speed; offers what it finds.
     auto at = [&](size_t k, unsigned char mask) {
       const unsigned char bits = need[k] & mask;
@@ -359,10 +415,7 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
       }
       if (cart && t <= c_end && (bits & 2)) {
         if (reach_bound() * (1 + 1e-12) + 1e-12 <= cart_skip) return;  // torque was checked above
-        jacobian(model, ws, q.head(na), J);
-        Eigen::Vector3d v = J.topRows<3>() * qd.head(na);
-        if (n == na + 2) v.head<2>() += qd.tail<2>();  // base translation carries the arm
-        const double sp = v.norm();
+        const double sp = tool_speed();
         if (sp > model.cartesian.max_speed + opt.tolerance)
           e.offer("cartesian_speed", -1, t, sp, model.cartesian.max_speed);
       }

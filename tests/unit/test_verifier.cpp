@@ -301,6 +301,63 @@ TEST(VerifierPanda, CartesianPrefilterSameOutcome) {
   EXPECT_GT(cart, 0);
 }
 
+// First-found mode (the planner's: VerifyOptions::earliest = false, which probes the tool speed
+// at a few grid samples before the full pass): the same verdict as the plain every-sample
+// check, and a Cartesian violation it reports is real: at a grid time k dt, the tool speed
+// recomputed there from the sampled state and the Jacobian is the reported value, above the cap.
+TEST(VerifierPanda, FirstFoundViolationsAreReal) {
+  RobotModel m = panda();
+  m.cartesian.max_speed = 0.8;  // m/s: these motions reach 0.5-1.2 m/s, so some break it
+  std::mt19937 rng(43);
+  int cart = 0, none = 0;
+  RobotWorkspace ws(m);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> Jac(6, 7);
+  Eigen::VectorXd q(7), qd(7), qdd(7);
+  const KinematicLimits lim = kinematic_limits(m);
+  Uniform F(0.2, 0.95), U(0, 1);
+  for (int trial = 0; trial < 300; ++trial) {
+    // Within the kinematic limits (so the Cartesian speed is what can fail): every joint
+    // accelerates from rest to a random fraction of its velocity limit (half its jerk limit,
+    // 80 % of its acceleration limit at most), cruises briefly and brakes to rest.
+    Builder b(kReady, 0.05 + 0.2 * U(rng));
+    for (int i = 0; i < 7; ++i) {
+      const double Jm = 0.5 * lim.qddd_max[i], v = F(rng) * lim.qd_max[i] * (U(rng) < 0.5 ? -1 : 1);
+      const double t1 = std::min(0.8 * lim.qdd_max[i] / Jm, std::sqrt(std::abs(v) / Jm));
+      const double t2 = std::abs(v) / (Jm * t1) - t1, j = v > 0 ? Jm : -Jm, cruise = 0.1 * U(rng);
+      b.joint(i, {kReady[i], 0, 0}, {{j, t1}, {0, t2}, {-j, t1}, {0, cruise}, {-j, t1}, {0, t2}, {j, t1}});
+    }
+    const Trajectory t = b.make();
+    ASSERT_FALSE(verify_kinematics(t, lim, VerifyOptions{}).has_value()) << "trial " << trial;
+    VerifyOptions first, plain;
+    first.payload_mass = plain.payload_mass = 0.06;
+    first.earliest = false;
+    plain.cartesian_prefilter = false;
+    plain.interval_bounds = false;
+    const auto a = verify(t, m, first), c = verify(t, m, plain);
+    ASSERT_EQ(a.has_value(), c.has_value()) << "trial " << trial;
+    if (!a) {
+      ++none;
+      continue;
+    }
+    if (a->quantity != "cartesian_speed") continue;
+    ++cart;
+    const double k = std::round(a->time / first.dt);
+    bool boundary = false;
+    for (int i = 0; i < 7; ++i)
+      for (const auto& sg : t.segments(i)) boundary |= sg.t0 == a->time;
+    EXPECT_TRUE(a->time == k * first.dt || boundary || a->time == t.duration())
+        << "trial " << trial << ": t = " << a->time << " is not a sample time";
+    t.sample(a->time, q, qd, qdd);
+    jacobian(m, ws, q, Jac);
+    const double sp = (Jac.topRows<3>() * qd).norm();
+    EXPECT_NEAR(sp, a->value, 1e-12) << "trial " << trial;
+    EXPECT_GT(sp, m.cartesian.max_speed) << "trial " << trial;
+  }
+  std::printf("first found: cartesian_speed %d, no violation %d of 300\n", cart, none);
+  EXPECT_GT(cart, 20);
+  EXPECT_GT(none, 20);
+}
+
 // torque_enclosure against point RNEA: for seeded random boxes of (q, qd, qdd) around random
 // configurations, every corner and 300 random points of the box give torques inside the
 // enclosure; a box of zero width reproduces the point RNEA.
