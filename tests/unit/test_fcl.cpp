@@ -20,6 +20,7 @@
 #include "throwkit/setup.hpp"
 #include "throwkit/trajectory.hpp"
 #include "throwkit_fcl/collision_checker.hpp"
+#include "throwkit_fcl/collision_checker_v1.hpp"
 
 using namespace throwkit;
 using fcl_check::CollisionChecker;
@@ -539,4 +540,203 @@ TEST(FclChecker, SkippingSweepAgreesWithEverySampleChecked) {
   EXPECT_GT(compared, 30);
   EXPECT_GT(rejected, 0);
   EXPECT_LT(rejected, compared);
+}
+
+namespace {
+// Distance from point z (primitive frame) to a primitive shape (closed forms; 0 inside).
+double shape_distance(const CollisionChecker::RateEntity& e, const Eigen::Vector3d& z) {
+  switch (static_cast<CollisionPrimitive::Type>(e.type)) {
+    case CollisionPrimitive::Type::Sphere: return std::max(0.0, z.norm() - e.radius);
+    case CollisionPrimitive::Type::Cylinder: {
+      const double dr = std::max(0.0, std::hypot(z.x(), z.y()) - e.radius);
+      const double dz = std::max(0.0, std::abs(z.z()) - 0.5 * e.length);
+      return std::hypot(dr, dz);
+    }
+    case CollisionPrimitive::Type::Box: return (z.cwiseAbs() - 0.5 * e.box).cwiseMax(0.0).norm();
+  }
+  return 0;
+}
+
+// Points on a primitive's surface (primitive frame): extreme points and a ring of others.
+std::vector<Eigen::Vector3d> shape_points(const CollisionChecker::RateEntity& e) {
+  std::vector<Eigen::Vector3d> pts;
+  if (e.point) return {Eigen::Vector3d::Zero()};
+  switch (static_cast<CollisionPrimitive::Type>(e.type)) {
+    case CollisionPrimitive::Type::Sphere:
+      for (int i = 0; i < 3; ++i)
+        for (double sgn : {-1.0, 1.0}) pts.push_back(sgn * e.radius * Eigen::Vector3d::Unit(i));
+      for (int k = 0; k < 8; ++k)
+        pts.push_back(e.radius / std::sqrt(3.0) * Eigen::Vector3d(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1));
+      break;
+    case CollisionPrimitive::Type::Cylinder:
+      for (int k = 0; k < 16; ++k) {
+        const double a = 2 * M_PI * k / 16;
+        for (double z : {-0.5 * e.length, 0.0, 0.5 * e.length})
+          pts.emplace_back(e.radius * std::cos(a), e.radius * std::sin(a), z);
+      }
+      break;
+    case CollisionPrimitive::Type::Box:
+      for (int k = 0; k < 8; ++k)
+        pts.push_back(0.5 * e.box.cwiseProduct(Eigen::Vector3d(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1)));
+      break;
+  }
+  return pts;
+}
+}  // namespace
+
+// The schedule's rate constants against finite differences of the model's own forward
+// kinematics: turning one joint by h at random configurations moves no sample point of any
+// primitive shape (surface points: rim, corners, poles), centre or group centre by more than
+// k_j h away from where the entity was (distance to the unmoved shape, closed form).
+TEST(FclChecker, RateConstantsBoundTheMotionOfEveryEntity) {
+  throwkit::Setup& s = panda();
+  const RobotModel& m = s.robot;
+  CollisionChecker ck(m, &s.object, s.config.env, fcl_check::Params{});
+  const auto ents = ck.rate_entities();
+  ASSERT_FALSE(ents.empty());
+  RobotWorkspace w0(m), w1(m);
+  std::mt19937 rng(77);
+  const double h = 1e-5;
+  double worst = 0;  // largest measured / bound (tightness, printed)
+  long checks = 0;
+  auto pose = [&](const RobotWorkspace& w, int k) {
+    return k < 0 ? Eigen::Isometry3d::Identity() : w.body_pose[static_cast<size_t>(k)];
+  };
+  for (int it = 0; it < 300; ++it) {
+    const Eigen::VectorXd q = random_q(m, rng);
+    forward_kinematics(m, w0, q);
+    for (int j = 0; j < m.dof(); ++j) {
+      Eigen::VectorXd q1 = q;
+      q1[j] += h;
+      forward_kinematics(m, w1, q1);
+      for (size_t ei = 0; ei < ents.size(); ++ei) {
+        const auto& e = ents[ei];
+        const int k = e.body;
+        // the entity's motion in its own frame: seen from the base (j <= k) or from body j (j > k)
+        const Eigen::Isometry3d M = j <= k ? pose(w0, k).inverse() * pose(w1, k)
+                                           : pose(w0, k).inverse() * pose(w0, j) * pose(w1, j).inverse() * pose(w0, k);
+        const double bound = e.k[static_cast<size_t>(j)] * h;
+        for (const Eigen::Vector3d& pl : shape_points(e)) {
+          const Eigen::Vector3d x = e.origin * pl;
+          const Eigen::Vector3d z = e.origin.inverse() * (M * x);
+          const double moved = e.point ? (M * x - x).norm() : shape_distance(e, z);
+          ++checks;
+          if (bound > 1e-3 * h) worst = std::max(worst, moved / bound);
+          ASSERT_LE(moved, bound * (1 + 1e-6) + 1e-12)
+              << "entity " << ei << " (body " << k << (e.point ? ", point" : ", shape type " + std::to_string(e.type))
+              << "), joint " << j << ", q = [" << vec(q) << "]: moved " << moved << " m for " << h
+              << " rad, bound " << bound;
+        }
+      }
+    }
+  }
+  std::cout << checks << " point motions checked; largest measured/bound " << worst << "\n";
+  EXPECT_GT(worst, 0.5);  // the constants are not vacuous: some motion comes close to its bound
+}
+
+// The combined bounds the schedule uses, against random joint velocities: between two centres on
+// bodies a < b, |d/dt distance| <= sum_{a < j <= b} |qd_j| min(k_j(A), k_j(B)); a group centre
+// against the world moves at most sum_{j <= body} |qd_j| k_j.
+TEST(FclChecker, PairAndWorldRateBoundsHoldForRandomVelocities) {
+  throwkit::Setup& s = panda();
+  const RobotModel& m = s.robot;
+  CollisionChecker ck(m, &s.object, s.config.env, fcl_check::Params{});
+  const auto ents = ck.rate_entities();
+  std::vector<size_t> pts;  // point entities
+  for (size_t i = 0; i < ents.size(); ++i)
+    if (ents[i].point) pts.push_back(i);
+  RobotWorkspace w0(m), w1(m);
+  std::mt19937 rng(78);
+  const double h = 1e-6;
+  double worst = 0;
+  auto world = [&](const RobotWorkspace& w, const CollisionChecker::RateEntity& e) {
+    return e.body < 0 ? e.origin.translation() : Eigen::Vector3d(w.body_pose[static_cast<size_t>(e.body)] * e.origin.translation());
+  };
+  for (int it = 0; it < 200; ++it) {
+    const Eigen::VectorXd q = random_q(m, rng);
+    Eigen::VectorXd qd(m.dof());
+    for (int j = 0; j < m.dof(); ++j) qd[j] = std::uniform_real_distribution<double>(-1, 1)(rng) * m.limits.qd_max[j];
+    forward_kinematics(m, w0, q);
+    forward_kinematics(m, w1, q + h * qd);
+    for (size_t ia = 0; ia < pts.size(); ++ia) {
+      const auto& A = ents[pts[ia]];
+      double vw = 0;
+      for (int j = 0; j <= A.body; ++j) vw += std::abs(qd[j]) * A.k[static_cast<size_t>(j)];
+      const double moved = (world(w1, A) - world(w0, A)).norm();
+      ASSERT_LE(moved, vw * h * (1 + 1e-6) + 1e-12) << "entity " << pts[ia] << ", q = [" << vec(q) << "], qd = [" << vec(qd) << "]";
+      for (size_t ib = ia + 1; ib < pts.size(); ++ib) {
+        const auto& B = ents[pts[ib]];
+        if (A.body == B.body) continue;
+        double v = 0;
+        for (int j = std::min(A.body, B.body) + 1; j <= std::max(A.body, B.body); ++j)
+          v += std::abs(qd[j]) * std::min(A.k[static_cast<size_t>(j)], B.k[static_cast<size_t>(j)]);
+        const double dd = std::abs((world(w1, A) - world(w1, B)).norm() - (world(w0, A) - world(w0, B)).norm());
+        if (v > 1e-3) worst = std::max(worst, dd / (v * h));
+        ASSERT_LE(dd, v * h * (1 + 1e-6) + 1e-12)
+            << "entities " << pts[ia] << " / " << pts[ib] << ", q = [" << vec(q) << "], qd = [" << vec(qd) << "]";
+      }
+    }
+  }
+  std::cout << "largest measured/bound of a centre distance rate " << worst << "\n";
+  EXPECT_GT(worst, 0.3);
+}
+
+// The checker against the previous scheduled checker (fcl_check::v1, kept as a reference path):
+// the same verdict, time, distance, link, obstacle, reason text and step on random motions,
+// with and without a target box in the experiment range.
+TEST(FclChecker, SweepResultsAreIdenticalToThePreviousChecker) {
+  throwkit::Setup& s = panda();
+  fcl_check::Params p;
+  p.allowed_pairs = {{"panda_link1", "panda_link3"}};  // as configs/panda_ball.yaml
+  CollisionChecker ck(s.robot, &s.object, s.config.env, p);
+  fcl_check::v1::CollisionChecker ck1(s.robot, &s.object, s.config.env, p);
+  auto gen = PluginRegistry::instance().create<TrajectoryGenerator>("trajectory/jerk_limited");
+  gen->configure(s.ctx, YamlReader(YAML::Node(), "test", "params"));
+  const KinematicLimits lim = kinematic_limits(s.robot);
+  std::mt19937 rng(2027);
+  std::uniform_real_distribution<double> u(0, 1);
+  int compared = 0, failed = 0;
+  long samples = 0, samples1 = 0;
+  for (int it = 0; it < 80; ++it) {
+    TrajectoryRequest rq;
+    rq.start = JointState::zeros(s.robot.dof());
+    rq.target = JointState::zeros(s.robot.dof());
+    for (int i = 0; i < s.robot.dof(); ++i) {
+      const double lo = lim.q_min[i], span = lim.q_max[i] - lim.q_min[i];
+      rq.start.q[i] = lo + span * (0.3 + 0.4 * u(rng));
+      rq.target.q[i] = lo + span * (0.15 + 0.7 * u(rng));
+      rq.target.qd[i] = (u(rng) - 0.5) * lim.qd_max[i];
+    }
+    TargetBox box;
+    const double r = 0.6 + 0.7 * u(rng), th = 2 * M_PI * u(rng);
+    box.center = Eigen::Vector3d(r * std::cos(th), r * std::sin(th), -0.3 + 0.25 * u(rng));
+    box.yaw = th;
+    auto res = gen->generate(rq, lim);
+    if (!res.ok) continue;
+    for (int with_box = 0; with_box < 2; ++with_box) {
+      const fcl_check::Result a = with_box ? ck.check_trajectory(res.trajectory, box, s.config.env.box_depth)
+                                           : ck.check_trajectory(res.trajectory);
+      const fcl_check::Result b = with_box ? ck1.check_trajectory(res.trajectory, box, s.config.env.box_depth)
+                                           : ck1.check_trajectory(res.trajectory);
+      ++compared;
+      failed += !a.ok;
+      samples += a.samples;
+      samples1 += b.samples;
+      const std::string what = "motion " + std::to_string(it) + (with_box ? " with box" : "") + " from [" +
+                               vec(rq.start.q) + "] to [" + vec(rq.target.q) + "], qd [" + vec(rq.target.qd) + "]";
+      ASSERT_EQ(a.ok, b.ok) << what << ": now " << (a.ok ? "passes" : a.reason) << ", before "
+                            << (b.ok ? "passes" : b.reason);
+      EXPECT_EQ(a.time, b.time) << what;
+      EXPECT_EQ(a.distance, b.distance) << what;
+      EXPECT_EQ(a.link, b.link) << what;
+      EXPECT_EQ(a.obstacle, b.obstacle) << what;
+      EXPECT_EQ(a.reason, b.reason) << what;
+      EXPECT_EQ(a.step, b.step) << what;
+    }
+  }
+  std::cout << compared << " sweeps compared, " << failed << " rejected; samples evaluated " << samples
+            << " (previous checker " << samples1 << ")\n";
+  EXPECT_GT(compared, 80);
+  EXPECT_GT(failed, 0);
+  EXPECT_LT(failed, compared);
 }

@@ -95,6 +95,33 @@ double segment_max_speed(const JerkSegment& s) {
   return m;
 }
 
+// Exact max |v(tau)| of one constant-jerk segment on [lo, hi] (within [0, duration]).
+double segment_max_speed(const JerkSegment& s, double lo, double hi) {
+  auto v = [&](double t) { return s.v0 + s.a0 * t + 0.5 * s.j * t * t; };
+  double m = std::max(std::abs(v(lo)), std::abs(v(hi)));
+  if (s.j != 0) {
+    const double ts = -s.a0 / s.j;
+    if (ts > lo && ts < hi) m = std::max(m, std::abs(v(ts)));
+  }
+  return m;
+}
+
+// Per window of length `window` (row w: [w window, (w + 1) window], the last row open-ended),
+// the largest |v| of the segments on the part of each that lies in the window.
+void window_maxima(const std::vector<JerkSegment>& segs, double window, long K,
+                   Eigen::Ref<Eigen::VectorXd> out) {
+  for (const auto& sg : segs) {
+    const long w0 = std::clamp(static_cast<long>(std::floor(sg.t0 / window)), 0L, K - 1);
+    const long w1 = std::clamp(static_cast<long>(std::floor((sg.t0 + sg.duration) / window)), 0L, K - 1);
+    for (long w = w0; w <= w1; ++w) {
+      const double lo = std::max(0.0, static_cast<double>(w) * window - sg.t0);
+      const double hi = w + 1 == K ? sg.duration : std::min(sg.duration, static_cast<double>(w + 1) * window - sg.t0);
+      if (hi < lo) continue;
+      out[w] = std::max(out[w], segment_max_speed(sg, lo, hi));
+    }
+  }
+}
+
 }  // namespace
 
 Params Params::load(const YamlReader& r) {
@@ -136,6 +163,10 @@ struct CollisionChecker::Impl {
     double bound_r = 0;
     std::vector<double> reach;  // upper bound of the distance to joint j's origin
     bool surface = true;        // checked against the mounting surface
+    CollisionPrimitive::Type type = CollisionPrimitive::Type::Sphere;
+    std::vector<double> lip_c, lip_s;  // per joint: rate constants of its centre and its shape (see lipschitz())
+    double infl_radius = 0, infl_length = 0;  // the inflated shape (pair tests)
+    Eigen::Vector3d infl_box = Eigen::Vector3d::Zero();
   };
 
   const RobotModel& model;
@@ -163,14 +194,19 @@ struct CollisionChecker::Impl {
     bool surface = true;  // members checked against the mounting surface
   };
   std::vector<Group> groups;
-  std::vector<std::vector<double>> group_reach;  // per group: distance bound to joint j's origin
+  std::vector<std::vector<double>> group_lip;    // per group: its centre's rate constant per joint
+  std::vector<std::vector<double>> group_world;  // per group: rate weights against the world (surface, box)
   std::vector<int> group_of;  // group of each primitive
   int object_group = -1;
   // self_pairs, ordered by group pair: [begin, end) join groups ga and gb
   struct GroupPair {
     int ga = 0, gb = 0;
     std::size_t begin = 0, end = 0;
+    std::vector<double> w;  // rate weights of the centre distance, per joint
   };
+  // per self pair k: rate weights of the centre distance (pp_wc) and of the shape distance
+  // (pp_ws), dof() entries each from k * dof()
+  std::vector<double> pp_wc, pp_ws;
   std::vector<GroupPair> group_pairs;
 
   // Along a trajectory: for each sphere test (group vs mounting surface, group pair and
@@ -179,9 +215,10 @@ struct CollisionChecker::Impl {
   // rate at which that distance can shrink, the sphere test rejects at every t' < t + s / v, as it
   // would if evaluated there; samples at which every test is so rejected are skipped (no
   // kinematics at all). The outcome is the same as testing every sample. The rates, from each
-  // DoF's largest speed in the 50 ms window (see resume_local): against the surface and the box,
-  // the group's point-speed bound; between two bodies, only the joints between them change their
-  // distance, so the far body's reach from those joints alone.
+  // DoF's largest speed on the part of the trajectory in each 50 ms window (see resume_w), with
+  // the rate constants of lipschitz(): sphere tests by their centres, shape distances by the
+  // shapes; against the surface and the box, joints up to the body; between two bodies, only
+  // the joints between them.
   struct Schedule {
     std::vector<double> surf, pair, box;  // per group; per group pair; per group x box part
     std::vector<double> pp;               // per self pair (primitive level)
@@ -197,21 +234,20 @@ struct CollisionChecker::Impl {
       return m;
     }
   };
-  // When a test with `slack` at time t can next fail: its distance shrinks at most at the rate of
-  // the window it is in (windowed speed bounds), so walk forward through the windows until the
-  // slack is used up. The rate of a test: joints lo+1 .. hi of `reach` (the far point's distance
-  // bounds), plus the base speed when `base`.
-  double resume_local(const Schedule& S, double t, double slack, int lo, int hi,
-                      const std::vector<double>& reach, bool base) const {
+  // When a test with `slack` at time t can next fail: its distance shrinks at most at the rate
+  // sum_j w[j] |qd_j| (+ the base speed when `base`), with each |qd_j| bounded per window of the
+  // schedule, so walk forward through the windows until the slack is used up.
+  double resume_w(const Schedule& S, double t, double slack, const double* wt, bool base) const {
     const double inf = std::numeric_limits<double>::infinity();
     const long K = S.qd_w.rows();
     if (K == 0) return inf;
-    const int na = model.dof(), j0 = std::max(lo + 1, 0), j1 = std::min(hi, na - 1);
+    const int na = model.dof();
     long w = std::clamp(static_cast<long>(std::floor(t / S.window)), 0L, K - 1);
     double tc = t, left = (1 - 1e-9) * slack;
     for (; w < K; ++w) {
-      double v = base ? S.qd_w(w, na) : 0.0;
-      for (int j = j0; j <= j1; ++j) v += S.qd_w(w, j) * reach[static_cast<size_t>(j)];
+      const double* row = S.qd_w.data() + w * S.qd_w.cols();
+      double v = base ? row[na] : 0.0;
+      for (int j = 0; j < na; ++j) v += row[j] * wt[j];
       const double te = (w + 1 == K) ? inf : static_cast<double>(w + 1) * S.window;
       if (v * (te - tc) >= left) return tc + left / v;
       left -= v * (te - tc);
@@ -219,17 +255,87 @@ struct CollisionChecker::Impl {
     }
     return inf;  // past the end: nothing left to check
   }
-  double resume_pair(const Schedule& S, double t, double slack, int ga, int gb) const {
-    const int ba = groups[static_cast<size_t>(ga)].pose_body, bb = groups[static_cast<size_t>(gb)].pose_body;
-    return resume_local(S, t, slack, std::min(ba, bb), std::max(ba, bb),
-                        group_reach[static_cast<size_t>(ba >= bb ? ga : gb)], false);
+  double resume_pair(const Schedule& S, double t, double slack, const GroupPair& gp) const {
+    return resume_w(S, t, slack, gp.w.data(), false);
   }
-  double resume_prims(const Schedule& S, double t, double slack, int a, int b) const {
+  // Self pair k: its sphere test (centres) or, with shape = true, its shape distance.
+  double resume_prims(const Schedule& S, double t, double slack, size_t k, bool shape) const {
     if (!(slack > 0)) return t;
-    const Prim& A = prims[static_cast<size_t>(a)];
-    const Prim& B = prims[static_cast<size_t>(b)];
-    return resume_local(S, t, slack, std::min(A.pose_body, B.pose_body), std::max(A.pose_body, B.pose_body),
-                        A.pose_body >= B.pose_body ? A.reach : B.reach, false);
+    const size_t na = static_cast<size_t>(model.dof());
+    return resume_w(S, t, slack, (shape ? pp_ws : pp_wc).data() + k * na, false);
+  }
+
+  // Rate constants. Turning joint j alone by dq moves every point x of a body beyond it by at
+  // most |dq| dist(x, L_j), L_j the joint's axis line. So for an entity (a primitive, or the
+  // centre of a group sphere) fixed in body k, and any j: K_j = a bound, over all
+  // configurations, of how far a rotation about L_j by dq moves the entity (Hausdorff distance)
+  // per unit |dq|. Between two entities on bodies a < b, joint j (a < j <= b) turns one
+  // relative to the other about L_j: their distance (centre distance, or shape distance) changes
+  // at most at |qd_j| min(K_j(A), K_j(B)) (either may be taken as the one that turns), summed
+  // over j. Against the world (mounting surface, target box), joints 0..k count, with the
+  // entity's K_j, plus the base speed.
+  //
+  // axis_dist(k, x, j): a bound of dist(x, L_j) over all configurations, x fixed in body k's frame
+  // (k = -1: the base). Each joint between them turns x about its own axis: x keeps its
+  // projection h on that axis and its distance rho from it, so dist(x, L_j) <= dist(h, L_j) + rho,
+  // with h fixed one body closer to j (recursion); and dist(x, L_j) <= dist(x, o_j) <= the chain
+  // of link offsets (as `reach`). The smaller of the two at every step.
+  double axis_dist(int k, const Eigen::Vector3d& x, int j) const {
+    const auto& B = model.bodies;
+    if (j <= k) {  // L_j is behind x: body k turns about L_k; L_k fixed in body k
+      const Eigen::Vector3d& a = B[static_cast<size_t>(k)].axis;
+      const Eigen::Vector3d par = a * a.dot(x);
+      const double rho = (x - par).norm();
+      if (j == k) return rho;
+      double direct = x.norm();
+      for (int m = j + 1; m <= k; ++m) direct += B[static_cast<size_t>(m)].parent_to_joint.translation().norm();
+      const double via = axis_dist(k - 1, B[static_cast<size_t>(k)].parent_to_joint * par, j) + rho;
+      return std::min(direct, via);
+    }
+    // L_j is beyond x: body k + 1 turns about L_{k+1} (fixed in body k); seen from body k + 1,
+    // x turns about it.
+    const Body& nb = B[static_cast<size_t>(k + 1)];
+    const Eigen::Vector3d y = nb.parent_to_joint.inverse() * x;  // in body k + 1's frame at q = 0
+    const Eigen::Vector3d par = nb.axis * nb.axis.dot(y);
+    const double rho = (y - par).norm();
+    if (j == k + 1) return rho;
+    double direct = (x - nb.parent_to_joint.translation()).norm();
+    for (int m = k + 2; m <= j; ++m) direct += B[static_cast<size_t>(m)].parent_to_joint.translation().norm();
+    const double via = axis_dist(k + 1, par, j) + rho;
+    return std::min(direct, via);
+  }
+  // K_j of an entity fixed in body k: centre c (body frame), bounding radius br, shape type
+  // (cylinder axis u, body frame); point = true for a point (a sphere test's centre).
+  //  - in general: every point is within br of c, so K_j <= axis_dist(c) + br; a sphere (and a
+  //    point) turned about any line moves as its centre does: K_j <= axis_dist(c);
+  //  - where L_j is fixed in body k (j = k, or j = k + 1 seen from body k) and the shape is
+  //    symmetric about its own axis line L' (through c along u: a cylinder), turning about L_j
+  //    equals turning about L' (no change) followed by at most dist(c, L_j) + |a -+ u| br per unit
+  //    angle (a: L_j's direction), so K_j <= dist(c, L_j) + min |a -+ u| br.
+  double lipschitz(int k, const Eigen::Vector3d& c, double br, CollisionPrimitive::Type type,
+                   const Eigen::Vector3d& u, bool point, int j) const {
+    const double d = axis_dist(k, c, j);
+    if (point || type == CollisionPrimitive::Type::Sphere) return d;
+    double kj = d + br;
+    if (type == CollisionPrimitive::Type::Cylinder && (j == k || j == k + 1)) {
+      Eigen::Vector3d a = model.bodies[static_cast<size_t>(j)].axis;  // L_j's direction, body k frame
+      if (j == k + 1) a = model.bodies[static_cast<size_t>(j)].parent_to_joint.linear() * a;
+      kj = std::min(kj, d + std::min((a - u).norm(), (a + u).norm()) * br);
+    }
+    return kj;
+  }
+  std::vector<double> lipschitz_all(int k, const Eigen::Vector3d& c, double br, CollisionPrimitive::Type type,
+                                    const Eigen::Vector3d& u, bool point) const {
+    std::vector<double> v(static_cast<size_t>(model.dof()), 0.0);
+    for (int j = 0; j < model.dof(); ++j) v[static_cast<size_t>(j)] = lipschitz(k, c, br, type, u, point, j);
+    return v;
+  }
+  // Rate weights between entities on bodies a and b with constants ka, kb: joints between them.
+  std::vector<double> pair_weights(int a, int b, const std::vector<double>& ka, const std::vector<double>& kb) const {
+    std::vector<double> w(static_cast<size_t>(model.dof()), 0.0);
+    for (int j = std::min(a, b) + 1; j <= std::max(a, b); ++j)
+      w[static_cast<size_t>(j)] = std::min(ka[static_cast<size_t>(j)], kb[static_cast<size_t>(j)]);
+    return w;
   }
   static constexpr double kDistanceTolerance = 2e-3;  // m, below FCL 0.7 / libccd distance errors
 
@@ -360,7 +466,8 @@ struct CollisionChecker::Impl {
   void build_groups() {
     std::vector<std::vector<int>> members;
     groups.clear();
-    group_reach.clear();
+    group_lip.clear();
+    group_world.clear();
     object_group = -1;
     group_of.assign(prims.size(), -1);
     for (size_t i = 0; i < prims.size(); ++i) {
@@ -394,9 +501,11 @@ struct CollisionChecker::Impl {
         G.radius = std::max(G.radius, (pr.origin.translation() - G.centre).norm() + pr.bound_r);
       }
       G.radius *= 1 + 1e-12;  // rounding: every member sphere strictly inside
-      Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
-      at.translation() = G.centre;
-      group_reach.push_back(reach_of(G.pose_body, at, G.radius));
+      group_lip.push_back(lipschitz_all(G.pose_body, G.centre, 0.0, CollisionPrimitive::Type::Sphere,
+                                        Eigen::Vector3d::UnitZ(), true));
+      std::vector<double> w(static_cast<size_t>(model.dof()), 0.0);
+      for (int j = 0; j <= G.pose_body; ++j) w[static_cast<size_t>(j)] = group_lip.back()[static_cast<size_t>(j)];
+      group_world.push_back(std::move(w));
     }
   }
 
@@ -411,8 +520,22 @@ struct CollisionChecker::Impl {
     for (size_t k = 0; k < self_pairs.size(); ++k) {
       const auto kk = key(self_pairs[k]);
       if (group_pairs.empty() || group_pairs.back().ga != kk.first || group_pairs.back().gb != kk.second)
-        group_pairs.push_back(GroupPair{kk.first, kk.second, k, k});
+        group_pairs.push_back(GroupPair{kk.first, kk.second, k, k, {}});
       group_pairs.back().end = k + 1;
+    }
+    const size_t na = static_cast<size_t>(model.dof());
+    for (GroupPair& gp : group_pairs)
+      gp.w = pair_weights(groups[static_cast<size_t>(gp.ga)].pose_body, groups[static_cast<size_t>(gp.gb)].pose_body,
+                          group_lip[static_cast<size_t>(gp.ga)], group_lip[static_cast<size_t>(gp.gb)]);
+    pp_wc.assign(self_pairs.size() * na, 0.0);
+    pp_ws.assign(self_pairs.size() * na, 0.0);
+    for (size_t k = 0; k < self_pairs.size(); ++k) {
+      const Prim& A = prims[static_cast<size_t>(self_pairs[k].first)];
+      const Prim& B = prims[static_cast<size_t>(self_pairs[k].second)];
+      const std::vector<double> wc = pair_weights(A.pose_body, B.pose_body, A.lip_c, B.lip_c);
+      const std::vector<double> ws = pair_weights(A.pose_body, B.pose_body, A.lip_s, B.lip_s);
+      std::copy(wc.begin(), wc.end(), pp_wc.begin() + static_cast<long>(k * na));
+      std::copy(ws.begin(), ws.end(), pp_ws.begin() + static_cast<long>(k * na));
     }
   }
 
@@ -444,8 +567,7 @@ struct CollisionChecker::Impl {
           gn = slack <= 0;
           if (S)
             S->surf[static_cast<size_t>(g)] =
-                slack > 0 ? resume_local(*S, t, slack, -1, groups[static_cast<size_t>(g)].pose_body,
-                                         group_reach[static_cast<size_t>(g)], true)
+                slack > 0 ? resume_w(*S, t, slack, group_world[static_cast<size_t>(g)].data(), true)
                           : t;
         }
       }
@@ -471,7 +593,7 @@ struct CollisionChecker::Impl {
         const double slack = (P.gc[static_cast<size_t>(gp.ga)] - P.gc[static_cast<size_t>(gp.gb)]).norm() -
                              (groups[static_cast<size_t>(gp.ga)].radius + groups[static_cast<size_t>(gp.gb)].radius + margin);
         if (slack > 0) {
-          if (S) S->pair[gk] = resume_pair(*S, t, slack, gp.ga, gp.gb);
+          if (S) S->pair[gk] = resume_pair(*S, t, slack, gp);
           continue;
         }
         double due = inf;  // the group pair is due again when its first primitive pair is
@@ -485,9 +607,9 @@ struct CollisionChecker::Impl {
             const double ps = (pose(P, a).translation() - pose(P, b).translation()).norm() -
                               (prims[static_cast<size_t>(a)].bound_r + prims[static_cast<size_t>(b)].bound_r + margin);
             if (ps > 0) {  // the sphere test rejects (as pair_hit's would)
-              double r = resume_prims(*S, t, ps, a, b);
+              double r = resume_prims(*S, t, ps, k, false);
               // Close call: the shapes' own distance may buy more time than their spheres'.
-              if (r < t + 8 * S->step) r = std::max(r, resume_prims(*S, t, shape_gap(a, b, P), a, b));
+              if (r < t + 8 * S->step) r = std::max(r, resume_prims(*S, t, shape_gap(a, b, P), k, true));
               S->pp[k] = r;
               due = std::min(due, r);
               continue;
@@ -497,7 +619,7 @@ struct CollisionChecker::Impl {
           if (!pair_hit(a, b, P)) {
             if (S) {
               const double gap = shape_gap(a, b, P);
-              if (gap > 0) S->pp[k] = resume_prims(*S, t, gap, a, b);
+              if (gap > 0) S->pp[k] = resume_prims(*S, t, gap, k, true);
               due = std::min(due, S->pp[k]);
             }
             continue;
@@ -518,6 +640,19 @@ struct CollisionChecker::Impl {
       }
     }
     return {};
+  }
+
+  // A primitive's rate constants: its centre, and its shape as the pair tests see it (grown by
+  // half the self margin).
+  void set_lipschitz(Prim& pr, double radius, double length, const Eigen::Vector3d& box) const {
+    const double e = 0.5 * margin;
+    const double br = bounding_radius(pr.type, radius + e, length + 2 * e, box + Eigen::Vector3d::Constant(2 * e));
+    const Eigen::Vector3d u = pr.origin.linear() * Eigen::Vector3d::UnitZ();
+    pr.infl_radius = radius + e;
+    pr.infl_length = length + 2 * e;
+    pr.infl_box = box + Eigen::Vector3d::Constant(2 * e);
+    pr.lip_c = lipschitz_all(pr.pose_body, pr.origin.translation(), 0.0, pr.type, u, true);
+    pr.lip_s = lipschitz_all(pr.pose_body, pr.origin.translation(), br, pr.type, u, false);
   }
 
   std::vector<double> reach_of(int body, const Eigen::Isometry3d& origin, double br) const {
@@ -560,6 +695,8 @@ struct CollisionChecker::Impl {
       pr.bound_r = bounding_radius(cp.type, cp.radius, cp.length, cp.box);
       pr.reach = reach_of(cp.body, cp.origin, pr.bound_r);
       pr.surface = cp.body >= 0;
+      pr.type = cp.type;
+      set_lipschitz(pr, cp.radius, cp.length, cp.box);
       prims.push_back(std::move(pr));
     }
     if (object && p.check_object && n > 0) {
@@ -575,6 +712,8 @@ struct CollisionChecker::Impl {
       pr.inflated = make_geom(type, r, 0, object->size, 0.5 * margin);
       pr.bound_r = bounding_radius(type, r, 0, object->size);
       pr.reach = reach_of(n - 1, pr.origin, pr.bound_r);
+      pr.type = type;
+      set_lipschitz(pr, r, 0, object->size);
       object_prim = static_cast<int>(prims.size());
       prims.push_back(std::move(pr));
     }
@@ -663,6 +802,32 @@ CollisionChecker::CollisionChecker(const RobotModel& model, const ObjectModel* o
 CollisionChecker::~CollisionChecker() = default;
 
 double CollisionChecker::clearance() const { return impl_->c; }
+
+std::vector<CollisionChecker::RateEntity> CollisionChecker::rate_entities() const {
+  std::vector<RateEntity> out;
+  for (int pass = 0; pass < 2; ++pass)
+    for (const auto& pr : impl_->prims) {
+      RateEntity e;
+      e.body = pr.pose_body;
+      e.origin = pr.origin;
+      e.point = pass == 1;
+      e.type = static_cast<int>(pr.type);
+      e.radius = pr.infl_radius;
+      e.length = pr.infl_length;
+      e.box = pr.infl_box;
+      e.k = pass == 0 ? pr.lip_s : pr.lip_c;
+      out.push_back(std::move(e));
+    }
+  for (size_t g = 0; g < impl_->groups.size(); ++g) {
+    RateEntity e;
+    e.body = impl_->groups[g].pose_body;
+    e.origin.translation() = impl_->groups[g].centre;
+    e.point = true;
+    e.k = impl_->group_lip[g];
+    out.push_back(std::move(e));
+  }
+  return out;
+}
 double CollisionChecker::self_test_margin() const { return impl_->margin; }
 int CollisionChecker::self_pairs() const { return static_cast<int>(impl_->self_pairs.size()); }
 
@@ -789,22 +954,16 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
     // windowed speed bounds (see Schedule)
     const long K = std::max(1L, static_cast<long>(std::ceil(T_end / S.window)));
     S.qd_w.setZero(K, na + 1);
-    for (int i = 0; i < na; ++i)
-      for (const auto& sg : traj.segments(i)) {
-        const double vmax = segment_max_speed(sg);
-        const long w0 = std::clamp(static_cast<long>(std::floor(sg.t0 / S.window)), 0L, K - 1);
-        const long w1 = std::clamp(static_cast<long>(std::floor((sg.t0 + sg.duration) / S.window)), 0L, K - 1);
-        for (long w = w0; w <= w1; ++w) S.qd_w(w, i) = std::max(S.qd_w(w, i), vmax);
-      }
+    Eigen::VectorXd col = Eigen::VectorXd::Zero(K);
+    for (int i = 0; i < na; ++i) {
+      col.setZero();
+      window_maxima(traj.segments(i), S.window, K, col);
+      S.qd_w.col(i) = col;
+    }
     if (m.base.present) {
       Eigen::VectorXd bx = Eigen::VectorXd::Zero(K), by = Eigen::VectorXd::Zero(K);
-      for (int a = 0; a < 2; ++a)
-        for (const auto& sg : traj.segments(na + a)) {
-          const double vmax = segment_max_speed(sg);
-          const long w0 = std::clamp(static_cast<long>(std::floor(sg.t0 / S.window)), 0L, K - 1);
-          const long w1 = std::clamp(static_cast<long>(std::floor((sg.t0 + sg.duration) / S.window)), 0L, K - 1);
-          for (long w = w0; w <= w1; ++w) (a ? by : bx)[w] = std::max((a ? by : bx)[w], vmax);
-        }
+      window_maxima(traj.segments(na), S.window, K, bx);
+      window_maxima(traj.segments(na + 1), S.window, K, by);
       for (long w = 0; w < K; ++w) S.qd_w(w, na) = std::hypot(bx[w], by[w]);
     }
     S.pp.assign(impl_->self_pairs.size(), 0.0);
@@ -836,7 +995,7 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
         if (gone) next = inf;
         if (next > t) continue;
         const double slack = (P.gc[g] - parts.centre[k]).norm() - (impl_->groups[g].radius + parts.rad[k]);
-        next = slack > 0 ? impl_->resume_local(S, t, slack, -1, impl_->groups[g].pose_body, impl_->group_reach[g], true) : t;
+        next = slack > 0 ? impl_->resume_w(S, t, slack, impl_->group_world[g].data(), true) : t;
         if (slack <= 0) bits |= 1u << k;
       }
       group_parts[g] = bits;

@@ -41,7 +41,16 @@
 // at every sample before t + s / v, so the checker does not evaluate it there; where the spheres
 // overlap but two primitives' inflated shapes are apart, their FCL distance (less 2 mm for FCL's
 // precision) is the slack. Samples at which nothing can fail are skipped outright (no forward
-// kinematics). The verdict, failure time, link and obstacle are those of checking every sample
+// kinematics).
+//
+// Rate bounds. Turning joint j alone by dq moves a point x beyond it by at most |dq| dist(x, L_j),
+// L_j the joint's axis line; the checker bounds dist(x, L_j) over all configurations by walking
+// the chain (each joint in between turns x about its own axis: x keeps its projection on that
+// axis and its distance from it), and uses the centre alone for sphere tests (a sphere test
+// only compares centre distances) and for spheres; a cylinder turned about an axis fixed in its
+// own body moves only by its misalignment with that axis. Between two bodies only the joints
+// between them count, each with the smaller constant of the two sides (turning either side
+// changes their distance alike). The verdict, failure time, link and obstacle are those of checking every sample
 // (test FclChecker.SkippingSweepAgreesWithEverySampleChecked); Result::samples counts the
 // configurations actually evaluated.
 #include <Eigen/Core>
@@ -134,6 +143,23 @@ class CollisionChecker {
   int self_pairs() const;
   /// Human-readable list of the exclusions (for logs and tests).
   std::string describe() const;
+
+  /// The schedule's rate constants (for tests; see "Rate bounds" above). One entry per
+  /// primitive (model.collisions order, then the held object) as a shape (inflated by half the
+  /// self margin, as the pair tests see it), then the same primitives as points (their centres),
+  /// then each group sphere's centre (a point). k[j]: per unit rotation of joint j alone, how
+  /// far the entity can move (Hausdorff distance): for j <= body, seen from the base; for
+  /// j > body, seen from body j (beyond joint j).
+  struct RateEntity {
+    int body = -1;                 ///< carrying body (-1: base)
+    Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< in that body's frame
+    bool point = false;            ///< the centre only
+    int type = 0;                  ///< CollisionPrimitive::Type as int (shapes only)
+    double radius = 0, length = 0; ///< sphere / cylinder, inflated
+    Eigen::Vector3d box = Eigen::Vector3d::Zero();  ///< box full extents, inflated
+    std::vector<double> k;         ///< dof() entries
+  };
+  std::vector<RateEntity> rate_entities() const;
 
  private:
   /// One sampled pass: mounting surface and self collisions when `scene`, the box when given.
