@@ -79,14 +79,38 @@ ThrowQuery checked_query(const RobotModel& m, const ThrowQuery& query) {
   return q;
 }
 
+double min_time_double_integrator(double x0, double v0, double x1, double v1, double V, double A) {
+  if (!(V > 0) || !(A > 0) || !(std::abs(v0) <= V) || !(std::abs(v1) <= V)) return 0;
+  // Profiles "up then down" (s = +1) and its mirror (s = -1): accelerate at s A to the peak
+  // velocity s vp, cruise there if |vp| would pass V, decelerate to v1. In the mirrored frame
+  // (d, v0, v1 times s) the peak vp solves vp^2 = A d + (v0^2 + v1^2) / 2 with vp >= max(v0, v1).
+  double best = std::numeric_limits<double>::infinity();
+  for (double s : {1.0, -1.0}) {
+    const double d = s * (x1 - x0), a = s * v0, b = s * v1;
+    const double r2 = A * d + 0.5 * (a * a + b * b);
+    if (r2 < 0) continue;
+    const double r = std::sqrt(r2), lo = std::max(a, b);
+    for (double vp : {-r, r}) {
+      if (vp < lo) continue;
+      double T;
+      if (vp <= V) T = (2 * vp - a - b) / A;
+      else T = (2 * V - a - b) / A + (d - (2 * V * V - a * a - b * b) / (2 * A)) / V;
+      best = std::min(best, T);
+    }
+  }
+  return std::isfinite(best) ? best : 0.0;
+}
+
 double duration_lower_bound(const JointState& start, const Eigen::VectorXd& q,
                             const Eigen::VectorXd& qd, const KinematicLimits& lim) {
   double lb = 0;
   for (int i = 0; i < lim.dofs(); ++i) {
     lb = std::max(lb, std::abs(q[i] - start.q[i]) / lim.qd_max[i]);
     lb = std::max(lb, std::abs(qd[i] - start.qd[i]) / lim.qdd_max[i]);
+    lb = std::max(lb, min_time_double_integrator(start.q[i], start.qd[i], q[i], qd[i], lim.qd_max[i], lim.qdd_max[i]));
   }
-  return lb;
+  // rounding: never above the exact minimum
+  return std::max(0.0, lb * (1 - 1e-9) - 1e-12);
 }
 
 void release_state_at(const Setup& setup, RobotWorkspace& ws, const Trajectory& traj, double t,
@@ -766,13 +790,17 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
   // one is verified once no candidate left can beat it (its bound is not below it). The first that
   // passes verification and the checks is the exhaustive planner's choice (least release time, the
   // first in candidate order among equal times), and only candidates that could win are verified.
+  // A re-timed variant enters the queue ungenerated, keyed by a lower bound of its release time
+  // (the failed variant's, or the duration bound under its slower limits), and is generated
+  // when it reaches the front.
   const bool lazy = !opt_.exhaustive && !opt_.robust && opt_.cost == PlannerOptions::Cost::ShortestDuration;
   struct Generated {
     double t_rel;
     std::size_t pos, idx;
     Trajectory traj;
     LandingCheck lc;
-    int level = 0;  // re-timing level
+    int level = 0;         // re-timing level
+    bool pending = false;  // not generated yet: t_rel is a lower bound of its release time
   };
   auto later = [](const Generated& a, const Generated& b) {
     return a.t_rel != b.t_rel ? a.t_rel > b.t_rel : a.pos > b.pos;
@@ -784,15 +812,26 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
       std::pop_heap(queue.begin(), queue.end(), later);
       Generated g = std::move(queue.back());
       queue.pop_back();
-      double overshoot = 0;
-      if (!verify_and_check(cands[g.idx], g.traj, g.t_rel, &overshoot)) {
-        // the slower variant's release time is not earlier (tighter limits): the queue order holds
+      if (g.pending) {  // a re-timed variant due: generate it now and queue it by its release time
         TrajectoryResult res;
         LandingCheck lc;
-        const int L = next_level(g.level, overshoot);
-        if (L > 0 && plan.trajectories < opt_.max_trajectories && generate_and_land(cands[g.idx], res, lc, L)) {
+        if (plan.trajectories < opt_.max_trajectories && generate_and_land(cands[g.idx], res, lc, g.level)) {
           const double t_rel = res.trajectory.target_time();
-          queue.push_back({t_rel, g.pos, g.idx, std::move(res.trajectory), lc, L});
+          queue.push_back({t_rel, g.pos, g.idx, std::move(res.trajectory), lc, g.level});
+          std::push_heap(queue.begin(), queue.end(), later);
+        }
+        continue;
+      }
+      double overshoot = 0;
+      if (!verify_and_check(cands[g.idx], g.traj, g.t_rel, &overshoot)) {
+        // The slower variant's release time is not earlier (tighter limits): it waits in the
+        // queue under this one's release time and is generated only if it comes to the front
+        // (often a plan is found before).
+        const int L = next_level(g.level, overshoot);
+        if (L > 0) {
+          const ThrowCandidate& c = cands[g.idx];
+          const double key = std::max(g.t_rel, duration_lower_bound(current, c.q, c.qd, level_limits(c, L)));
+          queue.push_back({key, g.pos, g.idx, Trajectory{}, LandingCheck{}, L, true});
           std::push_heap(queue.begin(), queue.end(), later);
         }
         continue;

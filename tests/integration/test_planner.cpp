@@ -180,6 +180,61 @@ TEST(Planner, RetimedApproachesKeepTheCartesianCap) {
 
 // The reachable distance range of an infeasible reason (coarse-to-fine ends) against a full scan
 // of the same grid (0.2, 0.25, ..., 3.0 m) with the proposers, at seeded heights and azimuths.
+// The order key of the best-first search, min_time_double_integrator (velocity and acceleration
+// limits, no jerk): against the jerk-limited generator, which can never be faster (any jerk
+// limit) and approaches it as its jerk limit grows (1e7: within 0.1 %). Seeded random one-DoF
+// states, including moving starts, targets behind the start and cruises at the velocity limit;
+// and duration_lower_bound against the generator's release time for Panda throw states.
+TEST(Planner, DurationLowerBoundIsTheAccelerationLimitedMinimum) {
+  const TrajectoryGenerator& gen = *ball().setup->trajectory;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1), pos(0.2, 1);
+  int cruise = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const double V = 0.5 + 2 * pos(rng), A = 2 + 15 * pos(rng);
+    const double x0 = 2 * u(rng), x1 = 2 * u(rng), v0 = 0.95 * V * u(rng), v1 = 0.95 * V * u(rng);
+    const double lb = min_time_double_integrator(x0, v0, x1, v1, V, A);
+    cruise += std::abs(x1 - x0) > (2 * V * V - v0 * v0 - v1 * v1) / (2 * A) + 0.05;
+    for (double J : {200.0, 5000.0, 1e7}) {
+      KinematicLimits L;
+      L.q_min = Eigen::VectorXd::Constant(1, -100);
+      L.q_max = Eigen::VectorXd::Constant(1, 100);
+      L.qd_max = Eigen::VectorXd::Constant(1, V);
+      L.qdd_max = Eigen::VectorXd::Constant(1, A);
+      L.qddd_max = Eigen::VectorXd::Constant(1, J);
+      TrajectoryRequest rq;
+      rq.start = {Eigen::VectorXd::Constant(1, x0), Eigen::VectorXd::Constant(1, v0), Eigen::VectorXd::Zero(1)};
+      rq.target = {Eigen::VectorXd::Constant(1, x1), Eigen::VectorXd::Constant(1, v1), Eigen::VectorXd::Zero(1)};
+      rq.braking = false;
+      const TrajectoryResult r = gen.generate(rq, L);
+      ASSERT_TRUE(r.ok) << "trial " << trial << " J " << J << ": " << r.reason;
+      const double T = r.trajectory.target_time();
+      ASSERT_LE(lb, T * (1 + 1e-12)) << "trial " << trial << " J " << J << ": x0 " << x0 << " v0 " << v0
+                                     << " x1 " << x1 << " v1 " << v1 << " V " << V << " A " << A;
+      if (J == 1e7)
+        EXPECT_LE(T, lb * 1.001 + 1e-4) << "trial " << trial << ": x0 " << x0 << " v0 " << v0 << " x1 " << x1
+                                        << " v1 " << v1 << " V " << V << " A " << A << " (bound " << lb << ")";
+    }
+  }
+  std::printf("%d of 400 cases cruise at the velocity limit\n", cruise);
+  EXPECT_GT(cruise, 40);
+  // Panda: random throw states from the middle of the ranges, at rest
+  const RobotModel& m = ball().setup->robot;
+  const KinematicLimits lim = kinematic_limits(m);
+  JointState start = JointState::zeros(7);
+  start.q = 0.5 * (m.limits.q_min + m.limits.q_max);
+  for (int trial = 0; trial < 100; ++trial) {
+    JointState target = JointState::zeros(7);
+    for (int i = 0; i < 7; ++i) {
+      target.q[i] = start.q[i] + 0.35 * u(rng) * (m.limits.q_max[i] - m.limits.q_min[i]);
+      target.qd[i] = 0.6 * u(rng) * lim.qd_max[i];
+    }
+    const TrajectoryResult r = gen.generate({start, target, true}, lim);
+    if (!r.ok) continue;
+    EXPECT_LE(duration_lower_bound(start, target.q, target.qd, lim), r.trajectory.target_time()) << "trial " << trial;
+  }
+}
+
 TEST(Planner, ReachableDistanceRangeMatchesAFullScan) {
   auto& f = ball();
   std::mt19937 rng(17);

@@ -89,8 +89,13 @@ WindowResult tolerated_window(const Setup& setup, const Trajectory& traj, const 
 /// missing velocities/accelerations filled with zeros. Throws throwkit::Error on malformed input.
 ThrowQuery checked_query(const RobotModel& robot, const ThrowQuery& query);
 
+/// Least time for one DoF from (x0, v0) to (x1, v1) with |velocity| <= V and |acceleration| <= A
+/// (bang-bang, with a cruise at V when needed): no trajectory within those limits is faster,
+/// whatever its jerk. 0 when |v0| or |v1| exceeds V (no bound).
+double min_time_double_integrator(double x0, double v0, double x1, double v1, double V, double A);
+
 /// Cheap lower bound on the time from `start` to the target (q, qd): no trajectory within the
-/// limits can be faster.
+/// limits can be faster (per DoF, min_time_double_integrator; the largest over the DoFs).
 double duration_lower_bound(const JointState& start, const Eigen::VectorXd& q,
                             const Eigen::VectorXd& qd, const KinematicLimits& limits);
 
