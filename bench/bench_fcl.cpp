@@ -7,6 +7,7 @@
 //     states (targets within +-35 % of each joint range, |qd| <= 0.6 qd_max) with braking tail,
 //     checked without a target box.
 //   bench_fcl --planned [--config C] [--targets N] [--seed S] [--reps R]
+//   --only-checker: time (a) alone (for profiling; no comparison)
 //     The planner's own trajectories: the same N (default 200) targets as `throwkit bench plan`
 //     (std::mt19937(seed), r in [0.6, 1.3] m, azimuth in [-pi, pi], height in [-0.3, -0.05] m,
 //     drawn r, azimuth, height), planned with the config's planner; every feasible plan's
@@ -106,7 +107,23 @@ struct Case {
 };
 
 int run(const std::vector<Case>& cases, const fcl_check::CollisionChecker& ck,
-        const fcl_check::v1::CollisionChecker& ck1, double depth, int reps, const char* what) {
+        const fcl_check::v1::CollisionChecker& ck1, double depth, int reps, const char* what, bool only) {
+  if (only) {  // (a) alone, for profiling
+    std::vector<double> t;
+    for (const Case& c : cases)
+      t.push_back(time_ms(reps, [&] { (void)(c.box ? ck.check_trajectory(c.traj, c.target, depth) : ck.check_trajectory(c.traj)); }));
+    std::printf("%s: (a) checker alone: median %.4f ms, p99 %.4f ms\n", what, pct(t, 0.5), pct(t, 0.99));
+    std::vector<size_t> idx(t.size());
+    std::iota(idx.begin(), idx.end(), 0);
+    std::sort(idx.begin(), idx.end(), [&](size_t x, size_t y) { return t[x] > t[y]; });
+    for (size_t i = 0; i < std::min<size_t>(5, idx.size()); ++i) {
+      const Case& c = cases[idx[i]];
+      const fcl_check::Result r = c.box ? ck.check_trajectory(c.traj, c.target, depth) : ck.check_trajectory(c.traj);
+      std::printf("  slowest %zu: trajectory %zu, %.4f ms, %d samples, duration %.3f s\n", i, idx[i], t[idx[i]],
+                  r.samples, c.traj.duration());
+    }
+    return 0;
+  }
   std::vector<double> t_new, t_v1, t_every, s_new, s_v1, s_every, step;
   int rejected = 0, differ = 0;
   for (size_t i = 0; i < cases.size(); ++i) {
@@ -162,7 +179,7 @@ int main(int argc, char** argv) {
   std::string config = std::string(THROWKIT_SOURCE_DIR) + "/configs/panda_ball.yaml";
   int count = 300, targets = 200, reps = 5;
   unsigned seed = 1;
-  bool planned = false;
+  bool planned = false, only = false;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--config" && i + 1 < argc) config = argv[++i];
@@ -171,10 +188,12 @@ int main(int argc, char** argv) {
     else if (a == "--seed" && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
     else if (a == "--reps" && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
     else if (a == "--planned") planned = true;
+    else if (a == "--only-checker") only = true;
     else {
       std::fprintf(stderr,
                    "usage: bench_fcl [--config C] [--count N] [--seed S] [--reps R]\n"
-                   "       bench_fcl --planned [--config C] [--targets N] [--seed S] [--reps R]\n");
+                   "       bench_fcl --planned [--config C] [--targets N] [--seed S] [--reps R]\n"
+                   "       (either with --only-checker: the checker alone, for profiling)\n");
       return 1;
     }
   }
@@ -227,7 +246,7 @@ int main(int argc, char** argv) {
       }
       std::printf("bench_fcl: %d random trajectories (seed %u, %s); reps %d\n", count, seed, config.c_str(), reps);
     }
-    const int differ = run(cases, ck, ck1, s->config.env.box_depth, reps, planned ? "planned" : "random");
+    const int differ = run(cases, ck, ck1, s->config.env.box_depth, reps, planned ? "planned" : "random", only);
     return differ ? 3 : 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_fcl: error: %s\n", e.what());

@@ -197,6 +197,8 @@ struct CollisionChecker::Impl {
   std::vector<std::vector<double>> group_lip;    // per group: its centre's rate constant per joint
   std::vector<std::vector<double>> group_world;  // per group: rate weights against the world (surface, box)
   std::vector<int> group_of;  // group of each primitive
+  std::vector<std::vector<int>> group_members;  // primitives of each group
+  std::vector<std::vector<double>> prim_world;  // per primitive: its centre's rate weights against the world
   int object_group = -1;
   // self_pairs, ordered by group pair: [begin, end) join groups ga and gb
   struct GroupPair {
@@ -222,6 +224,7 @@ struct CollisionChecker::Impl {
   struct Schedule {
     std::vector<double> surf, pair, box;  // per group; per group pair; per group x box part
     std::vector<double> pp;               // per self pair (primitive level)
+    std::vector<double> psurf, pbox;      // per primitive; per primitive x box part (primitive level)
     double step = 0;                      // the sweep's sampling step (s)
     // Local speed bounds: per window of `window` s, each DoF's largest |qd| on the segments that
     // overlap it (row w: window w; base speed in the last column).
@@ -413,6 +416,16 @@ struct CollisionChecker::Impl {
     return T;
   }
 
+  // How far primitive i's bounding sphere is beyond the clearance of the surface (surface_hit's
+  // prefilter: > 0 rejects).
+  double prim_surface_slack(int i, const Eigen::Isometry3d& T, const fcl::Transform3d& Ts) const {
+    const Prim& pr = prims[static_cast<size_t>(i)];
+    const Eigen::Vector3d ctr = T.translation();
+    if (env.mounting.type == MountingSurface::Type::Plane) return ctr.z() - pr.bound_r - (env.mounting.height + c);
+    const Eigen::Vector3d half = 0.5 * env.mounting.box_size + Eigen::Vector3d::Constant(c);
+    return ((ctr - Ts.translation()).cwiseAbs() - half).cwiseMax(0.0).norm() - pr.bound_r;
+  }
+
   // Within clearance of the surface? Bounding-sphere prefilter, then FCL.
   bool surface_hit(int i, const Eigen::Isometry3d& T, const fcl::Transform3d& Ts) const {
     const Prim& pr = prims[static_cast<size_t>(i)];
@@ -485,6 +498,13 @@ struct CollisionChecker::Impl {
       }
       group_of[i] = g;
       members[static_cast<size_t>(g)].push_back(static_cast<int>(i));
+    }
+    group_members = members;
+    prim_world.clear();
+    for (const Prim& pr : prims) {
+      std::vector<double> w(static_cast<size_t>(model.dof()), 0.0);
+      for (int j = 0; j <= pr.pose_body; ++j) w[static_cast<size_t>(j)] = pr.lip_c[static_cast<size_t>(j)];
+      prim_world.push_back(std::move(w));
     }
     for (size_t g = 0; g < groups.size(); ++g) {
       Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -565,14 +585,23 @@ struct CollisionChecker::Impl {
         } else {
           const double slack = surface_slack(P, g, Ts);
           gn = slack <= 0;
-          if (S)
+          if (S)  // near: due again when its first member is (set below, once its members are done)
             S->surf[static_cast<size_t>(g)] =
                 slack > 0 ? resume_w(*S, t, slack, group_world[static_cast<size_t>(g)].data(), true)
                           : t;
         }
       }
       if (!gn) continue;
+      if (S && S->psurf[static_cast<size_t>(i)] > t) continue;
       const Eigen::Isometry3d& Ti = pose(P, i);
+      if (S) {  // the member's own sphere prefilter (surface_hit's), scheduled like the group's
+        const double ps = prim_surface_slack(i, Ti, Ts);
+        if (ps > 0) {
+          S->psurf[static_cast<size_t>(i)] = resume_w(*S, t, ps, prim_world[static_cast<size_t>(i)].data(), true);
+          continue;
+        }
+        S->psurf[static_cast<size_t>(i)] = t;
+      }
       if (surface_hit(i, Ti, Ts)) {
         Result r;
         r.ok = false;
@@ -585,6 +614,13 @@ struct CollisionChecker::Impl {
         return r;
       }
     }
+    if (S)
+      for (size_t g = 0; g < groups.size(); ++g)
+        if (near[g] == 1) {
+          double due = inf;
+          for (int i : group_members[g]) due = std::min(due, S->psurf[static_cast<size_t>(i)]);
+          S->surf[g] = due;
+        }
     if (p.check_self) {
       for (size_t gk = 0; gk < group_pairs.size(); ++gk) {
         const GroupPair& gp = group_pairs[gk];
@@ -891,6 +927,8 @@ struct BoxParts {
   std::array<std::shared_ptr<fcl::Boxd>, kParts> geom;
   std::array<fcl::Transform3d, kParts> tf;
   std::array<double, kParts> rad{};
+  std::array<Eigen::Vector3d, kParts> half;  // half extents (inflated)
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // parts' orientation (box yaw)
 };
 
 BoxParts box_parts(const TargetBox& box, double depth, double th, double c) {
@@ -915,7 +953,9 @@ BoxParts box_parts(const TargetBox& box, double depth, double th, double c) {
     b.tf[k].linear() = R;
     b.tf[k].translation() = cs[k].first;
     b.rad[k] = 0.5 * sz.norm();
+    b.half[k] = 0.5 * sz;
   }
+  b.R = R;
   return b;
 }
 }  // namespace
@@ -973,6 +1013,8 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
         if (impl_->prims[i].surface) S.surf[static_cast<size_t>(impl_->group_of[i])] = 0.0;
     S.pair.assign(impl_->group_pairs.size(), scene && impl_->p.check_self ? 0.0 : inf);
     S.box.assign(G * BoxParts::kParts, box ? 0.0 : inf);
+    S.psurf.assign(impl_->prims.size(), 0.0);
+    S.pbox.assign(impl_->prims.size() * BoxParts::kParts, box ? 0.0 : inf);
   }
   Eigen::VectorXd q(n), qd(n), qdd(n), q0(n);
   traj.sample(0.0, q0, qd, qdd);
@@ -985,21 +1027,40 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
   // Robot links (and the object while held) against the box parts, at the poses in P; a
   // group's sphere clear of a part clears all its members.
   std::vector<unsigned char> group_parts(impl_->groups.size());  // bit k: may touch part k
+  // Each part also as its box (inflated by the clearance): a sphere clear of it by more than
+  // FCL's tolerance cannot collide with it, which schedules tests whose spheres overlap the
+  // part's bounding sphere (walls and floor are flat: their spheres are loose).
+  auto obb_slack = [&](const Eigen::Vector3d& x, double radius, int k) {
+    const Eigen::Vector3d local = parts.R.transpose() * (x - parts.centre[k]);
+    return (local.cwiseAbs() - parts.half[k]).cwiseMax(0.0).norm() - radius - Impl::kDistanceTolerance;
+  };
+  constexpr size_t kP = BoxParts::kParts;
   auto box_hit = [&](double t, bool holding) -> Result {
     Result r;
+    unsigned char any = 0;
     for (size_t g = 0; g < G; ++g) {
       unsigned char bits = 0;
       const bool gone = static_cast<int>(g) == impl_->object_group && !holding;
       for (int k = 0; k < BoxParts::kParts; ++k) {
-        double& next = S.box[g * BoxParts::kParts + static_cast<size_t>(k)];
+        double& next = S.box[g * kP + static_cast<size_t>(k)];
         if (gone) next = inf;
         if (next > t) continue;
         const double slack = (P.gc[g] - parts.centre[k]).norm() - (impl_->groups[g].radius + parts.rad[k]);
-        next = slack > 0 ? impl_->resume_w(S, t, slack, impl_->group_world[g].data(), true) : t;
-        if (slack <= 0) bits |= 1u << k;
+        const double s2 = obb_slack(P.gc[g], impl_->groups[g].radius, k);
+        const double* wt = impl_->group_world[g].data();
+        if (slack > 0) {
+          next = impl_->resume_w(S, t, std::max(slack, s2), wt, true);
+          continue;
+        }
+        // its members are tested below; due again when the first of them is, and not before
+        // the group's sphere can reach the part's box
+        bits |= 1u << k;
+        next = s2 > 0 ? impl_->resume_w(S, t, s2, wt, true) : t;
       }
       group_parts[g] = bits;
+      any |= bits;
     }
+    if (!any) return r;
     for (size_t i = 0; i < impl_->prims.size(); ++i) {
       const auto& pr = impl_->prims[i];
       if (static_cast<int>(i) == impl_->object_prim && !holding) continue;
@@ -1007,9 +1068,20 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
       if (!bits) continue;
       for (int k = 0; k < BoxParts::kParts; ++k) {
         if (!(bits >> k & 1u)) continue;
+        double& pn = S.pbox[i * kP + static_cast<size_t>(k)];
+        if (pn > t) continue;
         const Eigen::Isometry3d& Ti = impl_->pose(P, static_cast<int>(i));
-        if ((Ti.translation() - parts.centre[k]).norm() > pr.bound_r + parts.rad[k]) continue;
-        if (!collide(pr.geom.get(), to_fcl(Ti), parts.geom[k].get(), parts.tf[k])) continue;
+        const double* wt = impl_->prim_world[i].data();
+        const double s2 = obb_slack(Ti.translation(), pr.bound_r, k);
+        const double ps = (Ti.translation() - parts.centre[k]).norm() - (pr.bound_r + parts.rad[k]);
+        if (ps > 0) {  // the prefilter rejects
+          pn = impl_->resume_w(S, t, std::max(ps, s2), wt, true);
+          continue;
+        }
+        if (!collide(pr.geom.get(), to_fcl(Ti), parts.geom[k].get(), parts.tf[k])) {
+          pn = s2 > 0 ? impl_->resume_w(S, t, s2, wt, true) : t;
+          continue;
+        }
         r.ok = false;
         r.time = t;
         r.link = pr.link;
@@ -1019,6 +1091,14 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
         return r;
       }
     }
+    for (size_t g = 0; g < G; ++g)
+      for (int k = 0; k < BoxParts::kParts; ++k)
+        if (group_parts[g] >> k & 1u) {
+          double due = inf;
+          for (int i : impl_->group_members[g]) due = std::min(due, S.pbox[static_cast<size_t>(i) * kP + static_cast<size_t>(k)]);
+          double& next = S.box[g * kP + static_cast<size_t>(k)];
+          next = std::max(next, due);
+        }
     return r;
   };
   std::vector<int> hint(static_cast<size_t>(n), 0);  // segment cursors: the grid is increasing
@@ -1043,8 +1123,19 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
     next_due = S.next();
     return Result{};
   };
+  auto tk = [&](long k) { return std::min(static_cast<double>(k) * dt, T_end); };
+  // First grid index whose time is >= x (> x when `strict`), steps + 1 if none.
+  auto first_at = [&](double x, bool strict) -> long {
+    if (!(x <= T_end)) return steps + 1;
+    long k = std::clamp(static_cast<long>(std::ceil(x / dt)), 0L, steps + 1);
+    auto before = [&](long i) { return strict ? tk(i) <= x : tk(i) < x; };
+    while (k > 0 && !before(k - 1)) --k;
+    while (k <= steps && before(k)) ++k;
+    return k;
+  };
+  const long k_rel = release_done ? steps + 1 : first_at(t_rel, true);  // first sample past the release
   for (long k = 0; k <= steps; ++k) {
-    const double t = std::min(static_cast<double>(k) * dt, T_end);
+    const double t = tk(k);
     if (!release_done && t > t_rel) {
       release_done = true;
       Result r = at(t_rel);
@@ -1053,6 +1144,14 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
         r.step = dt;
         return r;
       }
+    }
+    if (t < next_due) {
+      // Nothing can fail before next_due: go on at the first sample at or after it (or the one
+      // past the release, which comes with the release sample).
+      long kn = std::max(first_at(next_due, false), k + 1);
+      if (!release_done) kn = std::min(kn, std::max(k_rel, k + 1));
+      k = kn - 1;
+      continue;
     }
     Result r = at(t);
     if (!r.ok) {
