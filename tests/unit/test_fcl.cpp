@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -688,8 +689,12 @@ TEST(FclChecker, SweepResultsAreIdenticalToThePreviousChecker) {
   throwkit::Setup& s = panda();
   fcl_check::Params p;
   p.allowed_pairs = {{"panda_link1", "panda_link3"}};  // as configs/panda_ball.yaml
-  CollisionChecker ck(s.robot, &s.object, s.config.env, p);
-  fcl_check::v1::CollisionChecker ck1(s.robot, &s.object, s.config.env, p);
+  CollisionChecker ck_cfg(s.robot, &s.object, s.config.env, p);
+  fcl_check::v1::CollisionChecker ck1_cfg(s.robot, &s.object, s.config.env, p);
+  // and with every pair checked (link1/link3 then collide often: self-collision rejections)
+  CollisionChecker ck_all(s.robot, &s.object, s.config.env, fcl_check::Params{});
+  fcl_check::v1::CollisionChecker ck1_all(s.robot, &s.object, s.config.env, fcl_check::Params{});
+  RobotWorkspace ws(s.robot);
   auto gen = PluginRegistry::instance().create<TrajectoryGenerator>("trajectory/jerk_limited");
   gen->configure(s.ctx, YamlReader(YAML::Node(), "test", "params"));
   const KinematicLimits lim = kinematic_limits(s.robot);
@@ -697,22 +702,36 @@ TEST(FclChecker, SweepResultsAreIdenticalToThePreviousChecker) {
   std::uniform_real_distribution<double> u(0, 1);
   int compared = 0, failed = 0;
   long samples = 0, samples1 = 0;
-  for (int it = 0; it < 80; ++it) {
+  std::map<std::string, int> obstacles;  // what the rejections hit
+  for (int it = 0; it < 120; ++it) {
+    // half the motions near the joint range middle (mostly passing), half wide (many failures);
+    // boxes from 0.3 m (the arm reaches into them) to 1.3 m
+    const double w = it % 2 ? 0.4 : 0.8;
     TrajectoryRequest rq;
     rq.start = JointState::zeros(s.robot.dof());
     rq.target = JointState::zeros(s.robot.dof());
     for (int i = 0; i < s.robot.dof(); ++i) {
       const double lo = lim.q_min[i], span = lim.q_max[i] - lim.q_min[i];
-      rq.start.q[i] = lo + span * (0.3 + 0.4 * u(rng));
-      rq.target.q[i] = lo + span * (0.15 + 0.7 * u(rng));
+      rq.start.q[i] = lo + span * (0.5 - 0.5 * w + w * u(rng));
+      rq.target.q[i] = lo + span * (0.5 - 0.5 * w + w * u(rng));
       rq.target.qd[i] = (u(rng) - 0.5) * lim.qd_max[i];
     }
-    TargetBox box;
-    const double r = 0.6 + 0.7 * u(rng), th = 2 * M_PI * u(rng);
-    box.center = Eigen::Vector3d(r * std::cos(th), r * std::sin(th), -0.3 + 0.25 * u(rng));
-    box.yaw = th;
     auto res = gen->generate(rq, lim);
     if (!res.ok) continue;
+    // the box where the tool passes at a random time (so that its walls and floor get hit, or
+    // nearly), or anywhere in the experiment range
+    TargetBox box;
+    const double th = 2 * M_PI * u(rng);
+    box.yaw = th;
+    if (it % 4 < 2) {
+      forward_kinematics(s.robot, ws, res.trajectory.state_at(u(rng) * res.trajectory.duration()).q);
+      box.center = ws.tool.translation() + Eigen::Vector3d(0.4 * (u(rng) - 0.5), 0.4 * (u(rng) - 0.5), 0.2 * u(rng));
+    } else {
+      const double r = 0.6 + 0.7 * u(rng);
+      box.center = Eigen::Vector3d(r * std::cos(th), r * std::sin(th), -0.3 + 0.25 * u(rng));
+    }
+    const CollisionChecker& ck = it % 3 ? ck_cfg : ck_all;
+    const fcl_check::v1::CollisionChecker& ck1 = it % 3 ? ck1_cfg : ck1_all;
     for (int with_box = 0; with_box < 2; ++with_box) {
       const fcl_check::Result a = with_box ? ck.check_trajectory(res.trajectory, box, s.config.env.box_depth)
                                            : ck.check_trajectory(res.trajectory);
@@ -720,6 +739,7 @@ TEST(FclChecker, SweepResultsAreIdenticalToThePreviousChecker) {
                                            : ck1.check_trajectory(res.trajectory);
       ++compared;
       failed += !a.ok;
+      if (!a.ok) ++obstacles[a.obstacle.substr(0, a.obstacle.find(' ', 7))];
       samples += a.samples;
       samples1 += b.samples;
       const std::string what = "motion " + std::to_string(it) + (with_box ? " with box" : "") + " from [" +
@@ -734,9 +754,10 @@ TEST(FclChecker, SweepResultsAreIdenticalToThePreviousChecker) {
       EXPECT_EQ(a.step, b.step) << what;
     }
   }
-  std::cout << compared << " sweeps compared, " << failed << " rejected; samples evaluated " << samples
-            << " (previous checker " << samples1 << ")\n";
-  EXPECT_GT(compared, 80);
+  std::cout << compared << " sweeps compared, " << failed << " rejected (";
+  for (const auto& [o, k] : obstacles) std::cout << o << ": " << k << "; ";
+  std::cout << "); samples evaluated " << samples << " (previous checker " << samples1 << ")\n";
+  EXPECT_GT(compared, 120);
   EXPECT_GT(failed, 0);
   EXPECT_LT(failed, compared);
 }
