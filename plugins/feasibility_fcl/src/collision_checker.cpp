@@ -25,6 +25,21 @@ using GeomPtr = std::shared_ptr<Geom>;
 
 namespace {
 
+// Smallest of n values (+inf for none), four independent chains (no loop-carried latency).
+double min_of(const double* x, size_t n) {
+  const double inf = std::numeric_limits<double>::infinity();
+  double m0 = inf, m1 = inf, m2 = inf, m3 = inf;
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    m0 = x[i] < m0 ? x[i] : m0;
+    m1 = x[i + 1] < m1 ? x[i + 1] : m1;
+    m2 = x[i + 2] < m2 ? x[i + 2] : m2;
+    m3 = x[i + 3] < m3 ? x[i + 3] : m3;
+  }
+  for (; i < n; ++i) m0 = x[i] < m0 ? x[i] : m0;
+  return std::min(std::min(m0, m1), std::min(m2, m3));
+}
+
 std::string fmt(double v, int prec = 3) {
   char b[64];
   std::snprintf(b, sizeof b, "%.*f", prec, v);
@@ -230,12 +245,7 @@ struct CollisionChecker::Impl {
     // overlap it (row w: window w; base speed in the last column).
     double window = 0.05;
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> qd_w;
-    double next() const {
-      double m = std::numeric_limits<double>::infinity();
-      for (const auto* x : {&surf, &pair, &box})
-        for (double d : *x) m = std::min(m, d);
-      return m;
-    }
+    double next() const { return std::min(min_of(surf.data(), surf.size()), std::min(min_of(pair.data(), pair.size()), min_of(box.data(), box.size()))); }
   };
   // When a test with `slack` at time t can next fail: its distance shrinks at most at the rate
   // sum_j w[j] |qd_j| (+ the base speed when `base`), with each |qd_j| bounded per window of the
@@ -347,6 +357,7 @@ struct CollisionChecker::Impl {
     std::vector<Eigen::Isometry3d> T;
     std::vector<unsigned char> have;
     std::vector<Eigen::Vector3d> gc;
+    std::vector<signed char> near;  // per group, check(): -1 unknown, 0 far, 1 near the surface
     const RobotWorkspace* ws = nullptr;
     Eigen::Vector3d shift = Eigen::Vector3d::Zero();
   };
@@ -572,7 +583,7 @@ struct CollisionChecker::Impl {
       for (size_t k = 0; k < group_pairs.size(); ++k)
         if (group_pairs[k].ga == object_group || group_pairs[k].gb == object_group) S->pair[k] = inf;
     }
-    thread_local std::vector<signed char> near;  // per group: -1 unknown, 0 far, 1 near
+    std::vector<signed char>& near = P.near;
     near.assign(groups.size(), -1);
     for (int i = 0; i < n; ++i) {
       if (!prims[static_cast<size_t>(i)].surface) continue;
@@ -632,14 +643,10 @@ struct CollisionChecker::Impl {
           if (S) S->pair[gk] = resume_pair(*S, t, slack, gp);
           continue;
         }
-        double due = inf;  // the group pair is due again when its first primitive pair is
         for (size_t k = gp.begin; k < gp.end; ++k) {
           const auto [a, b] = self_pairs[k];
           if (S) {
-            if (S->pp[k] > t) {
-              due = std::min(due, S->pp[k]);
-              continue;
-            }
+            if (S->pp[k] > t) continue;
             const double ps = (pose(P, a).translation() - pose(P, b).translation()).norm() -
                               (prims[static_cast<size_t>(a)].bound_r + prims[static_cast<size_t>(b)].bound_r + margin);
             if (ps > 0) {  // the sphere test rejects (as pair_hit's would)
@@ -647,7 +654,6 @@ struct CollisionChecker::Impl {
               // Close call: the shapes' own distance may buy more time than their spheres'.
               if (r < t + 8 * S->step) r = std::max(r, resume_prims(*S, t, shape_gap(a, b, P), k, true));
               S->pp[k] = r;
-              due = std::min(due, r);
               continue;
             }
             S->pp[k] = t;
@@ -656,7 +662,6 @@ struct CollisionChecker::Impl {
             if (S) {
               const double gap = shape_gap(a, b, P);
               if (gap > 0) S->pp[k] = resume_prims(*S, t, gap, k, true);
-              due = std::min(due, S->pp[k]);
             }
             continue;
           }
@@ -672,7 +677,8 @@ struct CollisionChecker::Impl {
                      " at t = " + fmt(t) + " s (self-collision margin " + fmt(margin) + " m)";
           return r;
         }
-        if (S) S->pair[gk] = due;
+        // the group pair is due again when its first primitive pair is
+        if (S) S->pair[gk] = min_of(S->pp.data() + gp.begin, gp.end - gp.begin);
       }
     }
     return {};
