@@ -15,4 +15,18 @@ inline int coordinate_axis(const Eigen::Vector3d& axis) {
   return a >= 0 && std::abs(axis[a]) == 1.0 ? a : -1;
 }
 
+/// How a fixed joint-origin rotation R is built: 3 for the identity, 0, 1 or 2 for a rotation
+/// about that coordinate axis (its row and column are exactly the unit vector, as URDF rpy
+/// angles of 0 and +-pi/2 about one axis give), else -1.
+inline int coordinate_rotation(const Eigen::Matrix3d& R) {
+  if (R.isIdentity(0.0)) return 3;
+  for (int a = 0; a < 3; ++a) {
+    bool ok = R(a, a) == 1.0;
+    for (int k = 0; k < 3 && ok; ++k)
+      if (k != a) ok = R(a, k) == 0.0 && R(k, a) == 0.0;
+    if (ok) return a;
+  }
+  return -1;
+}
+
 }  // namespace throwkit::detail

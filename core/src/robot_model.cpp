@@ -424,7 +424,30 @@ const Eigen::Isometry3d& forward_kinematics(const RobotModel& model, RobotWorksp
   for (int i = 0; i < n; ++i) {
     const Body& b = model.bodies[static_cast<size_t>(i)];
     p += R * b.parent_to_joint.translation();
-    R = R * joint_rotation(b.parent_to_joint.linear(), b.axis, q[i]);
+    // R <- (R R0) Rot(axis, q), each factor by column combinations where R0 is the identity or a
+    // rotation about a coordinate axis and the joint axis is one (the shipped robots: every
+    // joint), else by full products.
+    const Eigen::Matrix3d& R0 = b.parent_to_joint.linear();
+    const int r0 = detail::coordinate_rotation(R0);
+    const int a = detail::coordinate_axis(b.axis);
+    if (a < 0) {
+      R = R * joint_rotation(R0, b.axis, q[i]);
+    } else {
+      if (r0 >= 0 && r0 < 3) {
+        const int u = (r0 + 1) % 3, v = (r0 + 2) % 3;
+        const Eigen::Vector3d cu = R.col(u), cv = R.col(v);
+        R.col(u) = R0(u, u) * cu + R0(v, u) * cv;
+        R.col(v) = R0(u, v) * cu + R0(v, v) * cv;
+      } else if (r0 < 0) {
+        R = R * R0;
+      }
+      const double sq = b.axis[a] > 0 ? q[i] : -q[i];
+      const double c = std::cos(sq), s = std::sin(sq);
+      const int u = (a + 1) % 3, v = (a + 2) % 3;  // rotation in the (u, v) plane
+      const Eigen::Vector3d cu = R.col(u), cv = R.col(v);
+      R.col(u) = c * cu + s * cv;
+      R.col(v) = c * cv - s * cu;
+    }
     Eigen::Isometry3d& T = ws.body_pose[static_cast<size_t>(i)];
     T.linear() = R;
     T.translation() = p;

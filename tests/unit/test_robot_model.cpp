@@ -171,6 +171,50 @@ TEST(RobotModel, FkMatchesModifiedDh) {
             << " m over " << kStates << " states\n";
 }
 
+// forward_kinematics composes each joint by column combinations when the joint-origin rotation is
+// the identity or about a coordinate axis and the joint axis is +-x/y/z, else by full products.
+// Every combination, against plain Isometry products with AngleAxis: the Panda's own joints,
+// joints turned to -x/-y/-z axes, origins rotated about a coordinate axis by a random angle, and
+// random origins and axes; seeded.
+TEST(RobotModel, FkEveryJointFormMatchesPlainProducts) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(-1, 1);
+  RobotWorkspace ws(panda());
+  for (int variant = 0; variant < 4; ++variant) {
+    RobotModel m = panda();
+    for (size_t i = 0; i < m.bodies.size(); ++i) {
+      Body& b = m.bodies[i];
+      const int a = static_cast<int>(i % 3);
+      if (variant == 1) b.axis = -Eigen::Vector3d::Unit(a);
+      if (variant >= 2) {
+        // about coordinate axis r by a random angle, its row and column exactly e_r
+        const int r = (a + 1) % 3, pu = (r + 1) % 3, pv = (r + 2) % 3;
+        const double th = 3 * u(rng);
+        Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();
+        R0(pu, pu) = R0(pv, pv) = std::cos(th);
+        R0(pv, pu) = std::sin(th);
+        R0(pu, pv) = -std::sin(th);
+        if (variant == 3) R0 = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+        b.parent_to_joint.linear() = R0;
+        if (variant == 3 && i % 2) b.axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+      }
+    }
+    for (int k = 0; k < 200; ++k) {
+      const Eigen::VectorXd q = random_q(rng);
+      const Eigen::Isometry3d& tool = forward_kinematics(m, ws, q);
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      for (int i = 0; i < m.dof(); ++i) {
+        const Body& b = m.bodies[static_cast<size_t>(i)];
+        T = T * b.parent_to_joint * Eigen::AngleAxisd(q[i], b.axis);
+        ASSERT_LE((ws.body_pose[static_cast<size_t>(i)].matrix() - T.matrix()).cwiseAbs().maxCoeff(), 1e-12)
+            << "variant " << variant << " body " << i << ", q = " << str(q);
+      }
+      T = T * m.tool_offset;
+      ASSERT_LE((tool.matrix() - T.matrix()).cwiseAbs().maxCoeff(), 1e-12) << "variant " << variant << ", q = " << str(q);
+    }
+  }
+}
+
 TEST(RobotModel, JacobianMatchesFiniteDifferences) {
   const RobotModel& m = panda();
   RobotWorkspace ws(m);
