@@ -430,24 +430,47 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
         at(k, 3);
       }
     } else {
-      // Any violation will do: the Cartesian speed (the usual one, and cheap) at every
-      // stride-th sample first, then everything left; the same samples in all, so the same
-      // verdict.
-      // Those samples in decreasing order of the prefilter bound: the fastest is the likeliest
-      // to break the cap.
+      // Any violation will do. What the probe missed: the Cartesian speed at every stride-th
+      // sample whose prefilter bound exceeds the cap, most likely first, then everything left
+      // (spans cleared first); every sample is still checked, so the verdict is the same.
+      // "Most likely" is an estimate of the speed, |J(a) qd| with J(a) the Jacobian at the
+      // nearest anchor (every kAnchor-th of those samples, each checked exactly itself); only
+      // samples estimated within 10 % of the cap are checked here, the rest are left to the
+      // spans and the full pass (on an accepted trajectory the spans clear most of them).
+      constexpr size_t kAnchor = 8;
       const size_t stride = static_cast<size_t>(std::max(1, opt.coarse_stride));
       thread_local std::vector<std::pair<double, size_t>> order;
+      thread_local std::vector<double> anchor_jv;  // 3 x na per anchor, column-major
       order.clear();
-      for (size_t k = 0; k < times.size(); k += stride) {
-        need[k] &= static_cast<unsigned char>(~2u);
-        if (!cart || times[k] > c_end) continue;
+      anchor_jv.clear();
+      const double est_floor = 0.9 * model.cartesian.max_speed;
+      for (size_t k = 0, c = 0; cart && k < times.size() && !e.v; k += stride, ++c) {
+        if (times[k] > c_end) break;
+        if (c % kAnchor == 0) {  // anchor: exact
+          traj.sample_hinted(times[k], q, qd, qdd, hint.data());
+          const double sp = tool_speed();
+          if (sp > model.cartesian.max_speed + opt.tolerance)
+            e.offer("cartesian_speed", -1, times[k], sp, model.cartesian.max_speed);
+          need[k] &= static_cast<unsigned char>(~2u);
+          for (int i = 0; i < na; ++i)
+            for (int r = 0; r < 3; ++r) anchor_jv.push_back(J(r, i));
+        }
+      }
+      const size_t n_anchor = anchor_jv.size() / (3 * static_cast<size_t>(na));
+      for (size_t k = 0, c = 0; cart && k < times.size() && !e.v; k += stride, ++c) {
+        if (times[k] > c_end) break;
+        if (c % kAnchor == 0) continue;
         traj.sample_hinted(times[k], q, qd, qdd, hint.data());
-        const double bound = reach_bound();
-        if (bound * (1 + 1e-12) + 1e-12 > cart_skip) order.emplace_back(bound, k);
+        if (!(reach_bound() * (1 + 1e-12) + 1e-12 > cart_skip)) continue;  // cannot break it
+        const size_t a = std::min(n_anchor - 1, (c + kAnchor / 2) / kAnchor);
+        const Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>> Ja(anchor_jv.data() + 3 * na * a, 3, na);
+        Eigen::Vector3d v = Ja * qd.head(na);
+        if (n == na + 2) v.head<2>() += qd.tail<2>();
+        const double est = v.norm();
+        if (est >= est_floor) order.emplace_back(est, k);
       }
       std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
       for (size_t r = 0; r < order.size() && !e.v; ++r) {
-        need[order[r].second] |= 2u;
         at(order[r].second, 2);
         need[order[r].second] &= static_cast<unsigned char>(~2u);
       }
