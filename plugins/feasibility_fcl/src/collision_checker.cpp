@@ -351,6 +351,9 @@ struct CollisionChecker::Impl {
     return w;
   }
   static constexpr double kDistanceTolerance = 2e-3;  // m, below FCL 0.7 / libccd distance errors
+  // At an evaluated sample, group tests due within this many steps are evaluated as well (and
+  // only lengthened), so that nearby due times merge into one sample.
+  static constexpr double kRefreshSteps = 4;
 
   // Primitive poses of one configuration, computed when first needed; group centres eagerly.
   struct Poses {
@@ -593,6 +596,11 @@ struct CollisionChecker::Impl {
       if (gn < 0) {
         if (S && S->surf[static_cast<size_t>(g)] > t) {
           gn = 0;
+          double& due = S->surf[static_cast<size_t>(g)];
+          if (due <= t + kRefreshSteps * S->step) {  // due soon: lengthen now if it can be
+            const double slack = surface_slack(P, g, Ts);
+            if (slack > 0) due = std::max(due, resume_w(*S, t, slack, group_world[static_cast<size_t>(g)].data(), true));
+          }
         } else {
           const double slack = surface_slack(P, g, Ts);
           gn = slack <= 0;
@@ -636,7 +644,14 @@ struct CollisionChecker::Impl {
       for (size_t gk = 0; gk < group_pairs.size(); ++gk) {
         const GroupPair& gp = group_pairs[gk];
         if ((gp.ga == object_group || gp.gb == object_group) && !holding) continue;
-        if (S && S->pair[gk] > t) continue;
+        if (S && S->pair[gk] > t) {
+          if (S->pair[gk] <= t + kRefreshSteps * S->step) {  // due soon: lengthen now if it can be
+            const double slack = (P.gc[static_cast<size_t>(gp.ga)] - P.gc[static_cast<size_t>(gp.gb)]).norm() -
+                                 (groups[static_cast<size_t>(gp.ga)].radius + groups[static_cast<size_t>(gp.gb)].radius + margin);
+            if (slack > 0) S->pair[gk] = std::max(S->pair[gk], resume_pair(*S, t, slack, gp));
+          }
+          continue;
+        }
         const double slack = (P.gc[static_cast<size_t>(gp.ga)] - P.gc[static_cast<size_t>(gp.gb)]).norm() -
                              (groups[static_cast<size_t>(gp.ga)].radius + groups[static_cast<size_t>(gp.gb)].radius + margin);
         if (slack > 0) {
@@ -1041,19 +1056,28 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
     return (local.cwiseAbs() - parts.half[k]).cwiseMax(0.0).norm() - radius - Impl::kDistanceTolerance;
   };
   constexpr size_t kP = BoxParts::kParts;
+  const double horizon = Impl::kRefreshSteps * dt;
   auto box_hit = [&](double t, bool holding) -> Result {
     Result r;
     unsigned char any = 0;
     for (size_t g = 0; g < G; ++g) {
       unsigned char bits = 0;
       const bool gone = static_cast<int>(g) == impl_->object_group && !holding;
+      // When one of the group's part tests is due soon, all five are evaluated now (a test not
+      // yet due only ever gets a later due time: both bounds hold), so that they come due
+      // together rather than one sample each.
+      const bool soon = !gone && min_of(&S.box[g * kP], kP) <= t + horizon;
       for (int k = 0; k < BoxParts::kParts; ++k) {
         double& next = S.box[g * kP + static_cast<size_t>(k)];
         if (gone) next = inf;
-        if (next > t) continue;
+        if (!soon) continue;
         const double slack = (P.gc[g] - parts.centre[k]).norm() - (impl_->groups[g].radius + parts.rad[k]);
         const double s2 = obb_slack(P.gc[g], impl_->groups[g].radius, k);
         const double* wt = impl_->group_world[g].data();
+        if (next > t) {  // not due: only lengthen
+          if (slack > 0) next = std::max(next, impl_->resume_w(S, t, std::max(slack, s2), wt, true));
+          continue;
+        }
         if (slack > 0) {
           next = impl_->resume_w(S, t, std::max(slack, s2), wt, true);
           continue;
