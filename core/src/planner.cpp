@@ -116,19 +116,22 @@ double duration_lower_bound(const JointState& start, const Eigen::VectorXd& q,
 void release_state_at(const Setup& setup, RobotWorkspace& ws, const Trajectory& traj, double t,
                       Eigen::Vector3d& p, Eigen::Vector3d& v) {
   const RobotModel& m = setup.robot;
-  const int na = m.dof();
-  JointState s = traj.state_at(t);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, na);
-  Eigen::VectorXd qa = s.q.head(na), qda = s.qd.head(na);
-  jacobian(m, ws, qa, J);
+  const int na = m.dof(), n = traj.dofs();
+  // fixed-capacity buffers (no allocation: the planner calls this per trajectory and per window sample)
+  constexpr int kMax = 32;
+  if (n > kMax || na > kMax) throw Error("release_state_at: more than 32 DoFs");
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1> q(n), qd(n), qdd(n);
+  traj.sample(t, q, qd, qdd);
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMax> J(6, na);
+  jacobian(m, ws, q.head(na), J);
   const Eigen::Vector3d off = ws.tool.linear() * setup.object.grasp.translation();
   p = ws.tool.translation() + off;
-  v = J.topRows<3>() * qda + (J.bottomRows<3>() * qda).cross(off);
+  v = J.topRows<3>() * qd.head(na) + (J.bottomRows<3>() * qd.head(na)).cross(off);
   if (m.base.present) {
-    p.x() += s.q[na];
-    p.y() += s.q[na + 1];
-    v.x() += s.qd[na];
-    v.y() += s.qd[na + 1];
+    p.x() += q[na];
+    p.y() += q[na + 1];
+    v.x() += qd[na];
+    v.y() += qd[na + 1];
   }
 }
 
