@@ -352,8 +352,10 @@ struct CollisionChecker::Impl {
   }
   static constexpr double kDistanceTolerance = 2e-3;  // m, below FCL 0.7 / libccd distance errors
   // At an evaluated sample, group tests due within this many steps are evaluated as well (and
-  // only lengthened), so that nearby due times merge into one sample.
-  static constexpr double kRefreshSteps = 4;
+  // only lengthened), so that nearby due times merge into one sample (planned trajectories,
+  // bench_fcl --planned: 4 steps 61 samples, 16 steps 35, 32 steps 25 but a higher p99; every
+  // test every time 19 samples but twice the time).
+  static constexpr double kRefreshSteps = 16;
 
   // Primitive poses of one configuration, computed when first needed; group centres eagerly.
   struct Poses {
@@ -611,7 +613,14 @@ struct CollisionChecker::Impl {
         }
       }
       if (!gn) continue;
-      if (S && S->psurf[static_cast<size_t>(i)] > t) continue;
+      if (S && S->psurf[static_cast<size_t>(i)] > t) {
+        double& due = S->psurf[static_cast<size_t>(i)];
+        if (due <= t + kRefreshSteps * S->step) {  // due soon: lengthen now if it can be
+          const double ps = prim_surface_slack(i, pose(P, i), Ts);
+          if (ps > 0) due = std::max(due, resume_w(*S, t, ps, prim_world[static_cast<size_t>(i)].data(), true));
+        }
+        continue;
+      }
       const Eigen::Isometry3d& Ti = pose(P, i);
       if (S) {  // the member's own sphere prefilter (surface_hit's), scheduled like the group's
         const double ps = prim_surface_slack(i, Ti, Ts);
@@ -661,7 +670,14 @@ struct CollisionChecker::Impl {
         for (size_t k = gp.begin; k < gp.end; ++k) {
           const auto [a, b] = self_pairs[k];
           if (S) {
-            if (S->pp[k] > t) continue;
+            if (S->pp[k] > t) {
+              if (S->pp[k] <= t + kRefreshSteps * S->step) {  // due soon: lengthen by the sphere test if it can be
+                const double ps = (pose(P, a).translation() - pose(P, b).translation()).norm() -
+                                  (prims[static_cast<size_t>(a)].bound_r + prims[static_cast<size_t>(b)].bound_r + margin);
+                if (ps > 0) S->pp[k] = std::max(S->pp[k], resume_prims(*S, t, ps, k, false));
+              }
+              continue;
+            }
             const double ps = (pose(P, a).translation() - pose(P, b).translation()).norm() -
                               (prims[static_cast<size_t>(a)].bound_r + prims[static_cast<size_t>(b)].bound_r + margin);
             if (ps > 0) {  // the sphere test rejects (as pair_hit's would)
@@ -1099,11 +1115,15 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
       for (int k = 0; k < BoxParts::kParts; ++k) {
         if (!(bits >> k & 1u)) continue;
         double& pn = S.pbox[i * kP + static_cast<size_t>(k)];
-        if (pn > t) continue;
+        if (pn > t + horizon) continue;
         const Eigen::Isometry3d& Ti = impl_->pose(P, static_cast<int>(i));
         const double* wt = impl_->prim_world[i].data();
         const double s2 = obb_slack(Ti.translation(), pr.bound_r, k);
         const double ps = (Ti.translation() - parts.centre[k]).norm() - (pr.bound_r + parts.rad[k]);
+        if (pn > t) {  // due soon: only lengthen
+          if (std::max(ps, s2) > 0) pn = std::max(pn, impl_->resume_w(S, t, std::max(ps, s2), wt, true));
+          continue;
+        }
         if (ps > 0) {  // the prefilter rejects
           pn = impl_->resume_w(S, t, std::max(ps, s2), wt, true);
           continue;
