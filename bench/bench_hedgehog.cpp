@@ -11,7 +11,14 @@
 // the lazy one) and the per-query form (match_direct, one pass), median and p99, ratios in the
 // same run; and whether lazy and table order agree bit for bit.
 //
-//   bench_hedgehog --match configs/panda_ball.yaml [--repeats R]
+//   bench_hedgehog --match configs/panda_ball.yaml [--repeats R] [--lazy-only]
+//   (--lazy-only: the default form alone, e.g. under a profiler)
+//
+// Dump (for bit-for-bit comparisons of matcher versions): every field of every candidate (hex
+// floats) and the no-candidate reason, lazy and table-order forms, for the 200 plan-bench targets
+// and 300 seeded targets outside the experiment range (many infeasible), 16 and 64 candidates.
+//
+//   bench_hedgehog --dump configs/panda_ball.yaml out.txt
 #include <glpk.h>
 #include <sys/resource.h>
 
@@ -103,7 +110,7 @@ bool same_bits(const ProposalResult& a, const ProposalResult& b) {
   return true;
 }
 
-int bench_match(const std::string& config, int repeats) {
+int bench_match(const std::string& config, int repeats, bool lazy_only) {
   auto setup = make_setup(load_config(config), SetupOptions{.load_feasibility = false, .progress = false});
   const RobotModel& m = setup->robot;
   if (!setup->brt) throw Error("bench_hedgehog --match " + config + ": the config builds no BRT");
@@ -123,6 +130,18 @@ int bench_match(const std::string& config, int repeats) {
   }
   std::vector<double> t_lazy, t_ordered, t_direct;
   int differ = 0, with_candidates = 0;
+  if (lazy_only) {  // for a profiler: the default form alone
+    for (int rep = 0; rep < repeats; ++rep)
+      for (const ThrowQuery& q : queries) {
+        double t0 = thread_cpu_ms();
+        ProposalResult a = match(*hh, *table, m, *setup->flight, setup->brt.get(), lazy, q, "bench");
+        t_lazy.push_back(thread_cpu_ms() - t0);
+        with_candidates += !a.candidates.empty();
+      }
+    std::printf("lazy only, %s: median %.4f p99 %.4f thread CPU ms (%d passes of 200 targets)\n", config.c_str(),
+                median(t_lazy), pct(t_lazy, 0.99), repeats);
+    return 0;
+  }
   for (int rep = 0; rep < repeats; ++rep)
     for (const ThrowQuery& q : queries) {  // interleaved: the forms see the same machine load
       double t0 = thread_cpu_ms();
@@ -153,9 +172,82 @@ int bench_match(const std::string& config, int repeats) {
   return differ == 0 ? 0 : 3;
 }
 
+void dump_vec(std::FILE* f, const char* name, const Eigen::VectorXd& v) {
+  std::fprintf(f, " %s", name);
+  for (Eigen::Index i = 0; i < v.size(); ++i) std::fprintf(f, " %a", v[i]);
+}
+
+int dump_match(const std::string& config, const std::string& file) {
+  auto setup = make_setup(load_config(config), SetupOptions{.load_feasibility = false, .progress = false});
+  const RobotModel& m = setup->robot;
+  auto hh = build_or_load_hedgehog(m, HedgehogParams{}, setup->config.cache_dir, true);
+  std::FILE* f = std::fopen(file.c_str(), "w");
+  if (!f) throw Error("bench_hedgehog --dump: cannot write " + file);
+  std::vector<Eigen::Vector3d> targets;
+  {
+    std::mt19937 rng(1);  // the plan bench's targets
+    std::uniform_real_distribution<double> dist(0.6, 1.3), height(-0.3, -0.05), az(-M_PI, M_PI);
+    for (int i = 0; i < 200; ++i) {
+      const double r = dist(rng), th = az(rng);
+      targets.emplace_back(r * std::cos(th), r * std::sin(th), height(rng));
+    }
+    std::mt19937 rng2(2);  // wider: near the base, far away, high and low (many infeasible)
+    std::uniform_real_distribution<double> fdist(0.0, 3.5), fheight(-1.2, 1.2);
+    for (int i = 0; i < 300; ++i) {
+      const double r = fdist(rng2), th = az(rng2);
+      targets.emplace_back(r * std::cos(th), r * std::sin(th), fheight(rng2));
+    }
+  }
+  long ncand = 0, nempty = 0;
+  for (int nc : {16, 64})
+    for (int lazy_form = 1; lazy_form >= 0; --lazy_form) {
+      MatcherParams mp;
+      mp.max_candidates = nc;
+      mp.lazy = lazy_form == 1;
+      auto table = prepare_match(*hh, m, mp, setup->brt.get());
+      for (std::size_t i = 0; i < targets.size(); ++i) {
+        ThrowQuery q;
+        q.box.center = targets[i];
+        q.current = JointState::zeros(m.total_dof());
+        const ProposalResult r = match(*hh, *table, m, *setup->flight, setup->brt.get(), mp, q, "dump");
+        std::fprintf(f, "target %zu nc %d lazy %d (%a %a %a): %zu candidates; reason: %s\n", i, nc, lazy_form,
+                     targets[i].x(), targets[i].y(), targets[i].z(), r.candidates.size(), r.reason.c_str());
+        ncand += static_cast<long>(r.candidates.size());
+        nempty += r.candidates.empty();
+        for (const ThrowCandidate& c : r.candidates) {
+          dump_vec(f, "q", c.q);
+          dump_vec(f, "qd", c.qd);
+          dump_vec(f, "E", c.release_position);
+          dump_vec(f, "v", c.release_velocity);
+          dump_vec(f, "land", c.predicted_landing);
+          std::fprintf(f, " margin %a phi %a gamma %a", c.speed_margin, c.phi, c.gamma);
+          if (c.base_pose) dump_vec(f, "base", *c.base_pose);
+          std::fprintf(f, " src %s\n", c.source.c_str());
+        }
+      }
+    }
+  std::fclose(f);
+  std::printf("%s: %zu targets x 4 forms, %ld candidates, %ld results without candidates -> %s\n",
+              config.c_str(), targets.size(), ncand, nempty, file.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--dump") {
+      if (i + 2 >= argc) {
+        std::fprintf(stderr, "--dump needs a config file and an output file\n");
+        return 1;
+      }
+      try {
+        return dump_match(argv[i + 1], argv[i + 2]);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_hedgehog: %s\n", e.what());
+        return 1;
+      }
+    }
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--match") {
       if (i + 1 >= argc) {
@@ -163,10 +255,13 @@ int main(int argc, char** argv) {
         return 1;
       }
       int repeats = 5;
-      for (int j = 1; j + 1 < argc; ++j)
-        if (std::string(argv[j]) == "--repeats") repeats = std::stoi(argv[j + 1]);
+      bool lazy_only = false;
+      for (int j = 1; j < argc; ++j) {
+        if (j + 1 < argc && std::string(argv[j]) == "--repeats") repeats = std::stoi(argv[j + 1]);
+        if (std::string(argv[j]) == "--lazy-only") lazy_only = true;
+      }
       try {
-        return bench_match(argv[i + 1], repeats);
+        return bench_match(argv[i + 1], repeats, lazy_only);
       } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_hedgehog: %s\n", e.what());
         return 1;
