@@ -37,6 +37,14 @@ inline V3 pt(const Eigen::Vector3d& v) { return {iv(v.x()), iv(v.y()), iv(v.z())
 inline V3 cross(const V3& a, const V3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
+// The same with one operand a point (an exact vector): the products by its components are
+// scalings (the bounds the interval product of a degenerate interval would give, for half the work).
+inline V3 cross(const V3& a, const Eigen::Vector3d& b) {
+  return {b.z() * a[1] - b.y() * a[2], b.x() * a[2] - b.z() * a[0], b.y() * a[0] - b.x() * a[1]};
+}
+inline V3 cross(const Eigen::Vector3d& a, const V3& b) {
+  return {a.y() * b[2] - a.z() * b[1], a.z() * b[0] - a.x() * b[2], a.x() * b[1] - a.y() * b[0]};
+}
 inline V3 mul(const M3& R, const V3& v) {  // R v
   V3 r;
   for (int i = 0; i < 3; ++i) r[i] = R[3 * i] * v[0] + R[3 * i + 1] * v[1] + R[3 * i + 2] * v[2];
@@ -103,13 +111,13 @@ bool torque_enclosure(const RobotModel& model, const Eigen::Ref<const Eigen::Vec
       Rk[3 * r + ax] = iv(R0(r, ax));
     }
     const Iv qd{qd_lo[i], qd_hi[i]}, qdd{qdd_lo[i], qdd_hi[i]};
-    const V3 z = pt(b.axis);
-    const V3 qd_z = {qd * z[0], qd * z[1], qd * z[2]};
+    const Eigen::Vector3d& z = b.axis;
+    const V3 qd_z = {z.x() * qd, z.y() * qd, z.z() * qd};
     const V3 wp_b = mul_t(Rk, w_p);
     const size_t k = static_cast<size_t>(i);
     w[k] = add(wp_b, qd_z);
-    wd[k] = add(add(mul_t(Rk, wd_p), cross(wp_b, qd_z)), V3{qdd * z[0], qdd * z[1], qdd * z[2]});
-    const V3 p = pt(b.parent_to_joint.translation());
+    wd[k] = add(add(mul_t(Rk, wd_p), cross(wp_b, qd_z)), V3{z.x() * qdd, z.y() * qdd, z.z() * qdd});
+    const Eigen::Vector3d& p = b.parent_to_joint.translation();
     a[k] = mul_t(Rk, add(add(a_p, cross(wd_p, p)), cross(w_p, cross(w_p, p))));
     w_p = w[k];
     wd_p = wd[k];
@@ -119,12 +127,12 @@ bool torque_enclosure(const RobotModel& model, const Eigen::Ref<const Eigen::Vec
   for (int i = n - 1; i >= 0; --i) {
     const size_t k = static_cast<size_t>(i);
     const Body& b = model.bodies[k];
-    const V3 com = pt(b.com);
+    const Eigen::Vector3d& com = b.com;
     const V3 ac = add(add(a[k], cross(wd[k], com)), cross(w[k], cross(w[k], com)));
     V3 F = scale(b.mass, ac);
     V3 N = add(add(mul(b.inertia, wd[k]), cross(w[k], mul(b.inertia, w[k]))), cross(com, F));
     if (i == n - 1 && payload_mass > 0) {
-      const V3 r = pt(model.tool_offset.translation());
+      const Eigen::Vector3d& r = model.tool_offset.translation();
       const V3 Fp = scale(payload_mass, add(add(a[k], cross(wd[k], r)), cross(w[k], cross(w[k], r))));
       F = add(F, Fp);
       N = add(N, cross(r, Fp));
@@ -132,7 +140,7 @@ bool torque_enclosure(const RobotModel& model, const Eigen::Ref<const Eigen::Vec
     if (i < n - 1) {
       const V3 fc = mul(R[k + 1], f_c);
       F = add(F, fc);
-      N = add(N, add(mul(R[k + 1], n_c), cross(pt(model.bodies[k + 1].parent_to_joint.translation()), fc)));
+      N = add(N, add(mul(R[k + 1], n_c), cross(model.bodies[k + 1].parent_to_joint.translation(), fc)));
     }
     const Iv t = b.axis.x() * N[0] + b.axis.y() * N[1] + b.axis.z() * N[2];
     const double pad = 1e-9 * (std::abs(t.lo) + std::abs(t.hi)) + 1e-12;
