@@ -4,7 +4,8 @@
 //
 //   proposals (feasibility plugins that propose)
 //     -> cheap filters (joint limits, release flown forward lands in the box opening)
-//     -> order by a duration lower bound (per DoF: |dq|/qd_max and |dqd|/qdd_max)
+//     -> order by a duration lower bound (per DoF: the least time with only the velocity and
+//        acceleration limits, min_time_double_integrator)
 //     -> trajectories (the configured generator), best-first: stop when the next candidate's
 //        lower bound cannot beat the best verified duration
 //     -> checks (feasibility plugins that check, e.g. FCL along the whole trajectory)

@@ -25,9 +25,12 @@ struct VerifyOptions {
   /// Skip the Jacobian at samples where sum_i reach_i |qd_i| (chain length from joint i to the
   /// tool) is within the Cartesian limit: same outcome, less work (false: the reference).
   bool cartesian_prefilter = true;
-  /// true: the earliest violation. false: the first one found (the verdict is the same; the
-  /// samples are visited every `coarse_stride`-th first, so a failing trajectory is usually
-  /// rejected after a fraction of them). The planner, which only needs the verdict, uses false.
+  /// true: the earliest violation. false: the first one found (the verdict is the same): the
+  /// tool speed is probed first at the 3 grid samples with the largest reach bound among every
+  /// 32nd, then at every `coarse_stride`-th sample estimated (Jacobian of the nearest checked
+  /// one) within 10 % of the cap, most likely first, then everything left; a trajectory that
+  /// breaks the cap is usually rejected after a few Jacobians. The planner, which only needs
+  /// the verdict, uses false.
   bool earliest = true;
   /// Skip samples in spans proven clear: between segment boundaries the joint ranges are exact,
   /// and the interval enclosure of the torque (torque_enclosure) or the Cartesian prefilter bound
