@@ -35,13 +35,16 @@
 //
 // Skipped samples. Every test starts with a bounding-sphere test (per primitive, and per group
 // of the primitives one body carries). Where a sphere distance exceeds its test's threshold by
-// s, with v a bound of how fast that distance can shrink (point-speed bounds as above, from
-// each DoF's largest speed within 50 ms windows; between two bodies only the joints between them
-// count), the sphere test would reject
-// at every sample before t + s / v, so the checker does not evaluate it there; where the spheres
+// s, with v a bound of how fast that distance can shrink (the rate bounds below, with each DoF's
+// largest speed on the part of the trajectory in each 50 ms window), the sphere test would
+// reject at every sample before t + s / v, so the checker does not evaluate it there; where the spheres
 // overlap but two primitives' inflated shapes are apart, their FCL distance (less 2 mm for FCL's
-// precision) is the slack. Samples at which nothing can fail are skipped outright (no forward
-// kinematics).
+// precision) is the slack; the same for a primitive against the target box's walls and floor
+// (the part's own box, less 2 mm, besides its bounding sphere), and every primitive has its own
+// schedule against the mounting surface and each box part, as each self pair has. Samples at
+// which nothing can fail are skipped outright (no forward kinematics); at a sample that is
+// evaluated, tests due within the next 16 steps are evaluated too and only ever get a later due
+// time (each bound holds on its own), so that nearby due times merge into one sample.
 //
 // Rate bounds. Turning joint j alone by dq moves a point x beyond it by at most |dq| dist(x, L_j),
 // L_j the joint's axis line; the checker bounds dist(x, L_j) over all configurations by walking
@@ -50,9 +53,14 @@
 // only compares centre distances) and for spheres; a cylinder turned about an axis fixed in its
 // own body moves only by its misalignment with that axis. Between two bodies only the joints
 // between them count, each with the smaller constant of the two sides (turning either side
-// changes their distance alike). The verdict, failure time, link and obstacle are those of checking every sample
-// (test FclChecker.SkippingSweepAgreesWithEverySampleChecked); Result::samples counts the
-// configurations actually evaluated.
+// changes their distance alike) (tests FclChecker.RateConstantsBoundTheMotionOfEveryEntity,
+// PairAndWorldRateBoundsHoldForRandomVelocities: finite differences of the forward kinematics).
+//
+// The verdict, failure time, link and obstacle are those of checking every sample (test
+// FclChecker.SkippingSweepAgreesWithEverySampleChecked), and the whole Result but `samples` is
+// that of the previous scheduled checker, fcl_check::v1 (collision_checker_v1.hpp; test
+// FclChecker.SweepResultsAreIdenticalToThePreviousChecker, bench_fcl); Result::samples counts
+// the configurations actually evaluated.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>
