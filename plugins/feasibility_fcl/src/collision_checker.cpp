@@ -590,6 +590,10 @@ struct CollisionChecker::Impl {
     }
     std::vector<signed char>& near = P.near;
     near.assign(groups.size(), -1);
+    // The base's motion (a horizontal shift of every primitive) changes a distance to the
+    // surface only for a box fixed in the world: a plane is horizontal, and a box on the base
+    // (mounting_in_world false) shifts with the primitives.
+    const bool base_moves = env.mounting.type == MountingSurface::Type::Box && p.mounting_in_world;
     for (int i = 0; i < n; ++i) {
       if (!prims[static_cast<size_t>(i)].surface) continue;
       if (i == object_prim && !holding) continue;
@@ -601,14 +605,14 @@ struct CollisionChecker::Impl {
           double& due = S->surf[static_cast<size_t>(g)];
           if (due <= t + kRefreshSteps * S->step) {  // due soon: lengthen now if it can be
             const double slack = surface_slack(P, g, Ts);
-            if (slack > 0) due = std::max(due, resume_w(*S, t, slack, group_world[static_cast<size_t>(g)].data(), true));
+            if (slack > 0) due = std::max(due, resume_w(*S, t, slack, group_world[static_cast<size_t>(g)].data(), base_moves));
           }
         } else {
           const double slack = surface_slack(P, g, Ts);
           gn = slack <= 0;
           if (S)  // near: due again when its first member is (set below, once its members are done)
             S->surf[static_cast<size_t>(g)] =
-                slack > 0 ? resume_w(*S, t, slack, group_world[static_cast<size_t>(g)].data(), true)
+                slack > 0 ? resume_w(*S, t, slack, group_world[static_cast<size_t>(g)].data(), base_moves)
                           : t;
         }
       }
@@ -617,7 +621,7 @@ struct CollisionChecker::Impl {
         double& due = S->psurf[static_cast<size_t>(i)];
         if (due <= t + kRefreshSteps * S->step) {  // due soon: lengthen now if it can be
           const double ps = prim_surface_slack(i, pose(P, i), Ts);
-          if (ps > 0) due = std::max(due, resume_w(*S, t, ps, prim_world[static_cast<size_t>(i)].data(), true));
+          if (ps > 0) due = std::max(due, resume_w(*S, t, ps, prim_world[static_cast<size_t>(i)].data(), base_moves));
         }
         continue;
       }
@@ -625,7 +629,7 @@ struct CollisionChecker::Impl {
       if (S) {  // the member's own sphere prefilter (surface_hit's), scheduled like the group's
         const double ps = prim_surface_slack(i, Ti, Ts);
         if (ps > 0) {
-          S->psurf[static_cast<size_t>(i)] = resume_w(*S, t, ps, prim_world[static_cast<size_t>(i)].data(), true);
+          S->psurf[static_cast<size_t>(i)] = resume_w(*S, t, ps, prim_world[static_cast<size_t>(i)].data(), base_moves);
           continue;
         }
         S->psurf[static_cast<size_t>(i)] = t;
