@@ -211,9 +211,10 @@ TEST(Planner, DurationLowerBoundIsTheAccelerationLimitedMinimum) {
       const double T = r.trajectory.target_time();
       ASSERT_LE(lb, T * (1 + 1e-12)) << "trial " << trial << " J " << J << ": x0 " << x0 << " v0 " << v0
                                      << " x1 " << x1 << " v1 " << v1 << " V " << V << " A " << A;
-      if (J == 1e7)
+      if (J == 1e7) {
         EXPECT_LE(T, lb * 1.001 + 1e-4) << "trial " << trial << ": x0 " << x0 << " v0 " << v0 << " x1 " << x1
                                         << " v1 " << v1 << " V " << V << " A " << A << " (bound " << lb << ")";
+      }
     }
   }
   std::printf("%d of 400 cases cruise at the velocity limit\n", cruise);
