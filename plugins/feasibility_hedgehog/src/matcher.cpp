@@ -271,6 +271,17 @@ std::shared_ptr<const MatchTable> prepare_match(const Hedgehog& hh, const RobotM
       T->usable.push_back(u);
     }
   }
+  // Scan order: by z level and pitch (consecutive entries read the same rows of the speed
+  // bounds), then reach descending and table index. The lazy scan's outcome does not depend on
+  // the order (its heap order is total; the recount walks the table).
+  std::sort(T->usable.begin(), T->usable.end(), [&](const MatchTable::Usable& a, const MatchTable::Usable& b) {
+    const std::uint32_t ga = (a.cell / (nphi * ng)) * ng + a.ig, gb = (b.cell / (nphi * ng)) * ng + b.ig;
+    if (ga != gb) return ga < gb;
+    const double ra = hh.cell(static_cast<int>(a.cell))[a.gi - T->offset[a.cell]].reach;
+    const double rb = hh.cell(static_cast<int>(b.cell))[b.gi - T->offset[b.cell]].reach;
+    if (ra != rb) return ra > rb;
+    return a.gi < b.gi;
+  });
   return T;
 }
 
@@ -532,6 +543,7 @@ ProposalResult match_fixed_lazy(const Hedgehog& hh, const MatchTable& T, const R
                                 const FlightModel& flight, const Brt* brt, const MatcherParams& mp,
                                 const ThrowQuery& query, const std::string& source) {
   ProposalResult out;
+  out.candidates.reserve(static_cast<std::size_t>(std::min(mp.max_candidates, 64)));
   const HedgehogParams& P = hh.params();
   const int n = model.dof(), nphi = P.nphi(), ng = P.ngamma();
   const Eigen::Vector3d B = query.box.center;

@@ -126,10 +126,8 @@ struct Rank {
   Eigen::Matrix3d U;  // left singular vectors, columns by decreasing singular value
 };
 
-Rank rank_of(const Mat3X& G) {
+Rank rank_from(const Eigen::JacobiSVD<Mat3X>& svd) {
   Rank out;
-  if (G.cols() == 0) return out;
-  Eigen::JacobiSVD<Mat3X> svd(G, Eigen::ComputeFullU);
   const auto& s = svd.singularValues();
   out.U = svd.matrixU();
   if (s.size() == 0 || s[0] == 0) return out;
@@ -137,6 +135,12 @@ Rank rank_of(const Mat3X& G) {
   for (int i = 1; i < s.size(); ++i)
     if (s[i] > kRank * s[0]) out.r = i + 1;
   return out;
+}
+
+Rank rank_of(const Mat3X& G) {
+  if (G.cols() == 0) return Rank{};
+  Eigen::JacobiSVD<Mat3X> svd(G, Eigen::ComputeFullU);
+  return rank_from(svd);
 }
 
 // Project G onto the plane spanned by U's first two columns.
@@ -253,7 +257,11 @@ bool realise(const Eigen::Ref<const Eigen::Matrix<double, 3, Eigen::Dynamic>>& G
     return true;
   }
   Eigen::Vector3d u = v / s;
-  Rank rk = rank_of(G);
+  // One decomposition for the rank and the final polish (V does not enter U or the singular
+  // values: the same bits as the U-only decomposition the rank used to take).
+  if (m == 0) return false;
+  const Eigen::JacobiSVD<Mat3X> svd(G, Eigen::ComputeFullU | Eigen::ComputeThinV);
+  Rank rk = rank_from(svd);
   if (rk.r == 0) return false;
   if (rk.r == 3) {
     int bi = -1, bj = -1;
@@ -296,10 +304,7 @@ bool realise(const Eigen::Ref<const Eigen::Matrix<double, 3, Eigen::Dynamic>>& G
   }
   // Least-squares polish of the rounding residual (minimum-norm correction).
   Eigen::Vector3d r = v - G * t;
-  if (r.norm() > 0) {
-    Eigen::JacobiSVD<Mat3X> svd(G, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    t += svd.solve(r);
-  }
+  if (r.norm() > 0) t += svd.solve(r);
   double tol = 0;
   for (int k = 0; k < m; ++k) tol = std::max(tol, lim[k]);
   if (violation(t, lim) > 1e-12 * tol) return false;

@@ -75,7 +75,9 @@ struct MatchTable {
   int lb_nd = 0, lb_nz = 0, lb_ng = 0;
   std::vector<float> speed_lb;  ///< [(iz * lb_ng + ig) * lb_nd + kd]
   /// Fixed-base scan data: sin and cos of the cell yaw offset per phi index, and the usable
-  /// entries (status 0) in table order with their query-independent terms.
+  /// entries (status 0) with their query-independent terms, by z level and pitch (the scan then
+  /// reads the speed bounds row by row), reach descending, table index; the lazy form's result
+  /// does not depend on this order.
   struct Usable {
     double r2s2;    ///< rho^2 sin^2(phi) (m^2), as the aiming distance uses it
     double mrc;     ///< -rho cos(phi) (m)
