@@ -475,7 +475,11 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
         need[order[r].second] &= static_cast<unsigned char>(~2u);
       }
       if (!e.v) clear();  // after the coarse pass: a failing trajectory rarely gets this far
-      for (size_t k = 0; k < times.size() && !e.v; ++k) at(k, 3);
+      // The Cartesian speed at every sample before any torque: a trajectory that breaks the cap
+      // is reported as breaking it (the planner re-times those) even where a torque limit breaks
+      // too.
+      for (size_t k = 0; k < times.size() && !e.v; ++k) at(k, 2);
+      for (size_t k = 0; k < times.size() && !e.v; ++k) at(k, 1);
     }
   }
   return e.v;
