@@ -264,8 +264,20 @@ bool realise(const Eigen::Ref<const Eigen::Matrix<double, 3, Eigen::Dynamic>>& G
   Rank rk = rank_from(svd);
   if (rk.r == 0) return false;
   if (rk.r == 3) {
-    int bi = -1, bj = -1;
-    double smax = speed_3d(G, lim, u, &bi, &bj);
+    // speed_3d's s*, keeping each pair's ratio for the pass below (the same expressions)
+    double ratio[kMax * (kMax - 1) / 2];
+    auto pair_index = [m](int i, int j) { return i * m - i * (i + 1) / 2 + (j - i - 1); };
+    double smax = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < m; ++i)
+      for (int j = i + 1; j < m; ++j) {
+        Eigen::Vector3d n = G.col(i).cross(G.col(j));
+        if (n.squaredNorm() == 0) continue;
+        double d = std::abs(n.dot(u));
+        if (d == 0) continue;
+        double r = support(G, lim, n) / d;
+        ratio[pair_index(i, j)] = r;
+        if (r < smax) smax = r;
+      }
     if (!(smax > 0) || s > smax * (1 + 1e-12)) return false;
     // Try every pair within a relative 1e-9 of the minimum (ties: edges/vertices of Z) and keep
     // the least violating facet point.
@@ -277,7 +289,7 @@ bool realise(const Eigen::Ref<const Eigen::Matrix<double, 3, Eigen::Dynamic>>& G
         if (n.squaredNorm() == 0) continue;
         double d = n.dot(u);
         if (d == 0) continue;
-        double r = support(G, lim, n) / std::abs(d);
+        double r = ratio[pair_index(i, j)];
         if (r > smax * (1 + 1e-9)) continue;
         facet_point(G, lim, d > 0 ? n : Eigen::Vector3d(-n), smax * u, tt);
         double viol = violation(tt, lim) + (G * tt - smax * u).norm();
