@@ -8,6 +8,8 @@
 //   cartesian_cap: true     reach_bin: 0.1     threads: 0
 //   min_speed_margin: 0.1   max_candidates: 16 gripper_rule: true    palm_z: -0.02   # matcher
 //   shoot_tolerance: 1e-6   max_base_travel: 3.0   precompute: true   # false: per-query baseline
+//   lazy: true              # false: every table entry looked up exactly, in table order (the
+//                           # reference of the lazy best-first form; same candidates)
 #include "throwkit/feasibility.hpp"
 #include "throwkit/flight_model.hpp"
 #include "throwkit/plugin.hpp"
