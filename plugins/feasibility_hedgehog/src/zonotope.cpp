@@ -150,8 +150,12 @@ Mat2X project(const Mat3X& G, const Eigen::Vector3d& e1, const Eigen::Vector3d& 
   return g;
 }
 
-// Full-rank 3-D: s* and the minimising pair.
-double speed_3d(const Mat3X& G, const VecX& lim, const Eigen::Vector3d& u, int* bi, int* bj) {
+// Index of the generator pair (i, j), i < j, among the m (m - 1) / 2 pairs.
+inline int pair_index(int m, int i, int j) { return i * m - i * (i + 1) / 2 + (j - i - 1); }
+
+// Full-rank 3-D: s*; with `ratio` (m (m - 1) / 2 entries), also every pair's support ratio
+// (by pair_index; pairs whose facet normal is zero or orthogonal to u are left unset).
+double speed_3d(const Mat3X& G, const VecX& lim, const Eigen::Vector3d& u, double* ratio = nullptr) {
   double best = std::numeric_limits<double>::infinity();
   const int m = static_cast<int>(G.cols());
   for (int i = 0; i < m; ++i)
@@ -161,10 +165,8 @@ double speed_3d(const Mat3X& G, const VecX& lim, const Eigen::Vector3d& u, int* 
       double d = std::abs(n.dot(u));
       if (d == 0) continue;
       double r = support(G, lim, n) / d;
-      if (r < best) {
-        best = r;
-        if (bi) *bi = i, *bj = j;
-      }
+      if (ratio) ratio[pair_index(m, i, j)] = r;
+      if (r < best) best = r;
     }
   return best;
 }
@@ -173,7 +175,7 @@ double speed_3d(const Mat3X& G, const VecX& lim, const Eigen::Vector3d& u, int* 
 double speed_any(const Mat3X& G, const VecX& lim, const Eigen::Vector3d& u) {
   Rank rk = rank_of(G);
   if (rk.r == 0) return 0.0;
-  if (rk.r == 3) return speed_3d(G, lim, u, nullptr, nullptr);
+  if (rk.r == 3) return speed_3d(G, lim, u);
   if (rk.r == 2) {
     Eigen::Vector3d m = rk.U.col(2);
     if (std::abs(m.dot(u)) > kRank) return 0.0;
@@ -264,20 +266,8 @@ bool realise(const Eigen::Ref<const Eigen::Matrix<double, 3, Eigen::Dynamic>>& G
   Rank rk = rank_from(svd);
   if (rk.r == 0) return false;
   if (rk.r == 3) {
-    // speed_3d's s*, keeping each pair's ratio for the pass below (the same expressions)
-    double ratio[kMax * (kMax - 1) / 2];
-    auto pair_index = [m](int i, int j) { return i * m - i * (i + 1) / 2 + (j - i - 1); };
-    double smax = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < m; ++i)
-      for (int j = i + 1; j < m; ++j) {
-        Eigen::Vector3d n = G.col(i).cross(G.col(j));
-        if (n.squaredNorm() == 0) continue;
-        double d = std::abs(n.dot(u));
-        if (d == 0) continue;
-        double r = support(G, lim, n) / d;
-        ratio[pair_index(i, j)] = r;
-        if (r < smax) smax = r;
-      }
+    double ratio[kMax * (kMax - 1) / 2];  // each pair's ratio, for the pass below
+    const double smax = speed_3d(G, lim, u, ratio);
     if (!(smax > 0) || s > smax * (1 + 1e-12)) return false;
     // Try every pair within a relative 1e-9 of the minimum (ties: edges/vertices of Z) and keep
     // the least violating facet point.
@@ -289,7 +279,7 @@ bool realise(const Eigen::Ref<const Eigen::Matrix<double, 3, Eigen::Dynamic>>& G
         if (n.squaredNorm() == 0) continue;
         double d = n.dot(u);
         if (d == 0) continue;
-        double r = ratio[pair_index(i, j)];
+        double r = ratio[pair_index(m, i, j)];
         if (r > smax * (1 + 1e-9)) continue;
         facet_point(G, lim, d > 0 ? n : Eigen::Vector3d(-n), smax * u, tt);
         double viol = violation(tt, lim) + (G * tt - smax * u).norm();
