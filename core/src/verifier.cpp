@@ -345,11 +345,10 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
       return v.norm();
     };
     // First found (not earliest): probe the tool speed first at the few grid samples where the
-    // pre-test bound is largest among every kProbeStride-th (joint speeds only, per segment). A
-    // time-optimal approach that breaks the cap usually does so there, and is then rejected for a
-    // Jacobian or two instead of the full pass below. A probed sample is a sample of the grid, so
-    // a violation found is one the full pass could report; when none is found, the full pass
-    // runs as if there were no probe.
+    // pre-test bound is largest among every kProbeStride-th. A time-optimal approach that breaks
+    // the cap usually does so there, and is then rejected for a Jacobian or two instead of the
+    // full pass below. A probed sample is a sample of the grid, so a violation found is one the
+    // full pass could report; when none is found, the full pass runs as if there were no probe.
     if (!opt.earliest && cart) {
       constexpr long kProbeStride = 32;
       constexpr int kProbes = 3;
@@ -358,25 +357,13 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
       for (long k = 0; k < grid_n; k += kProbeStride) {
         const double t = grid_time(k);
         if (t > c_end) break;
-        double b = 0, bx = 0, by = 0;
-        for (int i = 0; i < n; ++i) {
-          const auto& segs = traj.segments(i);
-          if (segs.empty()) continue;
-          int& c = hint[static_cast<size_t>(i)];
-          while (c + 1 < static_cast<int>(segs.size()) && !(t < segs[static_cast<size_t>(c + 1)].t0)) ++c;
-          const JerkSegment& sg = segs[static_cast<size_t>(c)];
-          const double tau_s = std::clamp(t - sg.t0, 0.0, sg.duration);
-          const double v = sg.v0 + tau_s * (sg.a0 + 0.5 * sg.j * tau_s);
-          if (i < na) b += reach[i] * std::abs(v);
-          else (i == na ? bx : by) = v;
-        }
-        std::pair<double, long> cand{b + std::hypot(bx, by), k};
+        traj.sample_hinted(t, q, qd, qdd, hint.data());
+        std::pair<double, long> cand{reach_bound(), k};
         for (int r = 0; r < kProbes; ++r)
           if (cand.first > top[r].first) std::swap(cand, top[r]);
       }
-      hint.assign(static_cast<size_t>(n), 0);
       for (int r = 0; r < kProbes && !e.v; ++r) {
-        if (top[r].first < 0 || !(top[r].first * (1 + 1e-9) + 1e-12 > cart_skip)) break;
+        if (top[r].first < 0 || !(top[r].first * (1 + 1e-12) + 1e-12 > cart_skip)) break;
         const double t = grid_time(top[r].second);
         traj.sample_hinted(t, q, qd, qdd, hint.data());
         const double sp = tool_speed();
