@@ -15,11 +15,14 @@ namespace fs = std::filesystem;
 namespace {
 const std::string kSrc = THROWKIT_SOURCE_DIR;
 
-// Writes `text` as a config next to configs/ (so relative robot/object paths resolve).
+// Writes `text` as a config next to configs/ (so relative robot/object paths resolve). The
+// file name starts with the running test's name: ctest runs every test in its own process, in
+// parallel, and two tests must not write the same file.
 std::string write_config(const std::string& name, const std::string& text) {
   fs::path dir = fs::path(THROWKIT_BINARY_DIR) / "test_configs";
   fs::create_directories(dir);
-  fs::path p = dir / name;
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  fs::path p = dir / ((info ? std::string(info->name()) + "_" : std::string()) + name);
   std::ofstream(p) << text;
   return p.string();
 }
