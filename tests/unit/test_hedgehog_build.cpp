@@ -148,12 +148,15 @@ TEST(HedgehogBuild, SerialisationAndCache) {
   HedgehogParams P2 = P;
   P2.sigma_min = 0.05;
   EXPECT_NE(hedgehog_cache_key(panda(), P), hedgehog_cache_key(panda(), P2));
-  // Corrupt the file: rebuilt, not trusted.
+  // Corrupt the file: rebuilt, not trusted. The byte is inverted, not overwritten with a fixed
+  // value (which it may already hold: the threaded build's entry order, and so the file, varies).
   std::string path = cache_path(dir, "hedgehog", hedgehog_cache_key(panda(), P));
   {
     std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(-5, std::ios::end);
+    const char byte = static_cast<char>(f.get());
     f.seekp(-5, std::ios::end);
-    f.put('\x7f');
+    f.put(static_cast<char>(~byte));
   }
   auto third = build_or_load_hedgehog(panda(), P, dir, false);
   EXPECT_FALSE(third->stats().from_cache);
