@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
     VerifyOptions vo;
     vo.payload_mass = prob.payload_mass;
     if (auto v = verify(t, robot, vo)) {
-      if (why) *why = v->quantity;
+      if (why) *why = to_string(v->quantity);
       return false;
     }
     const std::string h = mpc::check_height(t, robot, prob.min_height, vo.dt);

@@ -713,11 +713,11 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
     auto viol = verify(traj, m, vopt);
     t_verify += ms_since(tt);
     if (overshoot)
-      *overshoot = viol && viol->quantity == "cartesian_speed" && viol->time < t_rel ? viol->value / viol->limit : 0.0;
+      *overshoot = viol && viol->quantity == Quantity::cartesian_speed && viol->time < t_rel ? viol->value / viol->limit : 0.0;
     if (viol) {
       std::string stage = "verifier";
       if (opt_.robust)  // which part of the robust motion breaks which limit
-        stage += " [" + viol->quantity + (viol->time < t_rel - w1 - 1e-9 ? " in the approach]"
+        stage += " [" + std::string(to_string(viol->quantity)) + (viol->time < t_rel - w1 - 1e-9 ? " in the approach]"
                                           : viol->time > t_rel + w2 + 1e-9 ? " in the braking]"
                                                                            : " in the window]");
       reasons.add_lazy(stage, [&] { return viol->message(); });

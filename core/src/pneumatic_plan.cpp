@@ -426,7 +426,7 @@ ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const Pneu
       t_verify += ms_since(tt);
       if (!viol || slow == kSlowdowns) break;
       double s = 0;
-      if (viol->quantity == "cartesian_speed") {
+      if (viol->quantity == Quantity::cartesian_speed) {
         // The verifier names the first crossing, not the peak: scale by the peak tool speed
         // (the tool frame origin, as the verifier measures it) on the motion's own grid.
         double peak = 0;
@@ -441,7 +441,7 @@ ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const Pneu
         }
         s = peak > viol->limit ? 0.97 * viol->limit / peak : 0.97;
       }
-      else if (viol->quantity == "torque")
+      else if (viol->quantity == Quantity::torque)
         s = 0.8;  // torque ~ inertia x acceleration (s^2) + gravity (unchanged)
       if (!(s > 0 && s < 1)) break;  // a position/limit violation: slowing down does not help
       s = std::min(s, 0.97);

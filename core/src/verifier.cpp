@@ -17,7 +17,7 @@ namespace throwkit {
 std::string Violation::message() const {
   std::ostringstream o;
   o.precision(10);
-  o << quantity;
+  o << to_string(quantity);
   if (dof >= 0) o << " of joint " << dof;
   o << " at t = " << time << " s: " << value << " exceeds the limit " << limit;
   return o.str();
@@ -27,7 +27,7 @@ namespace {
 
 struct Earliest {
   std::optional<Violation> v;
-  void offer(const char* q, int dof, double t, double value, double limit) {
+  void offer(Quantity q, int dof, double t, double value, double limit) {
     if (!v || t < v->time) v = Violation{q, dof, t, value, limit};
   }
 };
@@ -220,19 +220,19 @@ std::optional<Violation> verify_kinematics(const Trajectory& traj, const Kinemat
       // continuity with the previous segment (time, position, velocity, acceleration)
       if (k > 0) {
         const double ct = 1e-9;
-        if (std::abs(s.t0 - prev_end_t) > ct) e.offer("continuity", i, s.t0, s.t0, prev_end_t);
-        if (std::abs(s.p0 - pp) > ct * (1 + std::abs(pp))) e.offer("continuity", i, s.t0, s.p0, pp);
-        if (std::abs(s.v0 - pv) > ct * (1 + std::abs(pv))) e.offer("continuity", i, s.t0, s.v0, pv);
-        if (std::abs(s.a0 - pa) > ct * (1 + std::abs(pa))) e.offer("continuity", i, s.t0, s.a0, pa);
+        if (std::abs(s.t0 - prev_end_t) > ct) e.offer(Quantity::continuity, i, s.t0, s.t0, prev_end_t);
+        if (std::abs(s.p0 - pp) > ct * (1 + std::abs(pp))) e.offer(Quantity::continuity, i, s.t0, s.p0, pp);
+        if (std::abs(s.v0 - pv) > ct * (1 + std::abs(pv))) e.offer(Quantity::continuity, i, s.t0, s.v0, pv);
+        if (std::abs(s.a0 - pa) > ct * (1 + std::abs(pa))) e.offer(Quantity::continuity, i, s.t0, s.a0, pa);
       } else if (std::abs(s.t0) > 1e-12) {
-        e.offer("continuity", i, s.t0, s.t0, 0);
+        e.offer(Quantity::continuity, i, s.t0, s.t0, 0);
       }
       const double d = std::max(0.0, std::min(s.duration, t_end - s.t0));
-      if (std::abs(s.j) > J + tol) e.offer("jerk", i, s.t0, s.j, J);
+      if (std::abs(s.j) > J + tol) e.offer(Quantity::jerk, i, s.t0, s.j, J);
       // acceleration: linear
       for (double t : {0.0, d}) {
         const double a = acc(s, t);
-        if (std::abs(a) > A + tol) e.offer("acceleration", i, s.t0 + t, a, A);
+        if (std::abs(a) > A + tol) e.offer(Quantity::acceleration, i, s.t0 + t, a, A);
       }
       // velocity: ends and the root of a(t)
       double vt[3] = {0, d, -1};
@@ -243,7 +243,7 @@ std::optional<Violation> verify_kinematics(const Trajectory& traj, const Kinemat
       for (double t : vt) {
         if (t < 0) continue;
         const double v = vel(s, t);
-        if (std::abs(v) > V + tol) e.offer("velocity", i, s.t0 + t, v, V);
+        if (std::abs(v) > V + tol) e.offer(Quantity::velocity, i, s.t0 + t, v, V);
       }
       // position: ends and the roots of v(t)
       if (pos_ok) {
@@ -262,8 +262,8 @@ std::optional<Violation> verify_kinematics(const Trajectory& traj, const Kinemat
         for (double t : pt) {
           if (!(t >= 0 && t <= d)) continue;
           const double p = pos(s, t);
-          if (p > limits.q_max[i] + tol) e.offer("position", i, s.t0 + t, p, limits.q_max[i]);
-          if (p < limits.q_min[i] - tol) e.offer("position", i, s.t0 + t, p, limits.q_min[i]);
+          if (p > limits.q_max[i] + tol) e.offer(Quantity::position, i, s.t0 + t, p, limits.q_max[i]);
+          if (p < limits.q_min[i] - tol) e.offer(Quantity::position, i, s.t0 + t, p, limits.q_min[i]);
         }
       }
       prev_end_t = s.t0 + s.duration;
@@ -368,7 +368,7 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
         traj.sample_hinted(t, q, qd, qdd, hint.data());
         const double sp = tool_speed();
         if (sp > model.cartesian.max_speed + opt.tolerance)
-          e.offer("cartesian_speed", -1, t, sp, model.cartesian.max_speed);
+          e.offer(Quantity::cartesian_speed, -1, t, sp, model.cartesian.max_speed);
       }
       if (e.v) return e.v;
       hint.assign(static_cast<size_t>(n), 0);
@@ -395,7 +395,7 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
         for (int i = 0; i < na; ++i) {
           const double lim_i = model.limits.tau_max[i];
           if (std::abs(tau[i]) > lim_i + opt.torque_tolerance) {
-            e.offer("torque", i, t, tau[i], lim_i);
+            e.offer(Quantity::torque, i, t, tau[i], lim_i);
             break;
           }
         }
@@ -404,7 +404,7 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
         if (reach_bound() * (1 + 1e-12) + 1e-12 <= cart_skip) return;  // torque was checked above
         const double sp = tool_speed();
         if (sp > model.cartesian.max_speed + opt.tolerance)
-          e.offer("cartesian_speed", -1, t, sp, model.cartesian.max_speed);
+          e.offer(Quantity::cartesian_speed, -1, t, sp, model.cartesian.max_speed);
       }
     };
     auto clear = [&] {
@@ -437,7 +437,7 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
           traj.sample_hinted(times[k], q, qd, qdd, hint.data());
           const double sp = tool_speed();
           if (sp > model.cartesian.max_speed + opt.tolerance)
-            e.offer("cartesian_speed", -1, times[k], sp, model.cartesian.max_speed);
+            e.offer(Quantity::cartesian_speed, -1, times[k], sp, model.cartesian.max_speed);
           need[k] &= static_cast<unsigned char>(~2u);
           for (int i = 0; i < na; ++i)
             for (int r = 0; r < 3; ++r) anchor_jv.push_back(J(r, i));

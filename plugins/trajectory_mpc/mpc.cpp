@@ -483,13 +483,13 @@ struct Checker {
     vo.check_cartesian = opt.cartesian_constraint;
     if (auto v = verify_kinematics(t, limits, vo)) {
       c.what = v->message();
-      c.quantity = v->quantity;
+      c.quantity = std::string(to_string(v->quantity));
       c.time = v->time + offset;
       return c;
     }
     if (auto v = verify(t, *prob.robot, vo)) {
       c.what = v->message();
-      c.quantity = v->quantity;
+      c.quantity = std::string(to_string(v->quantity));
       c.time = v->time + offset;
       return c;
     }

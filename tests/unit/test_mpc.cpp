@@ -92,7 +92,7 @@ void expect_valid(const Trajectory& t, const TrajectoryRequest& r, const Panda& 
 
 /// The OTG violates `quantity` before the target (a violation only in its braking tail is fixed by
 /// the MPC's scaled braking alone and does not need the optimiser).
-bool otg_violates(const Trajectory& t, const Panda& p, const std::string& quantity) {
+bool otg_violates(const Trajectory& t, const Panda& p, Quantity quantity) {
   VerifyOptions vo;
   vo.payload_mass = p.object.mass;
   vo.t_end = t.target_time();
@@ -139,7 +139,7 @@ TEST(Mpc, RepairsTorqueViolationsOfTheJerkLimitedTrajectory) {
   for (int c = 0; c < 400 && found < 4; ++c) {
     TrajectoryRequest r = sampler.draw(rng);
     auto o = otg::generate_jerk_limited(r, p.lim);
-    if (!o.ok || !otg_violates(o.trajectory, p, "torque")) continue;
+    if (!o.ok || !otg_violates(o.trajectory, p, Quantity::torque)) continue;
     ++found;
     EXPECT_GT(worst_torque_ratio(o.trajectory, p.robot, p.object.mass), 1.0) << "the oracle agrees";
     mpc::Stats st;

@@ -130,7 +130,7 @@ TEST(VerifierPanda, PositionExtremumInsideSegment) {
   b.start[i] = {p0, v0, a0};
   const auto v = verify(b.make(), m);
   ASSERT_TRUE(v.has_value());
-  EXPECT_EQ(v->quantity, "position");
+  EXPECT_EQ(v->quantity, Quantity::position);
   EXPECT_EQ(v->dof, i);
   EXPECT_NEAR(v->time, v0 / -a0, 1e-12);
   EXPECT_NEAR(v->value, p0 + v0 * v0 / (2 * -a0), 1e-12);
@@ -158,7 +158,7 @@ TEST(VerifierPanda, VelocityPeakBetweenDenseSamples) {
   }
   const auto v = verify(t, m, opt);
   ASSERT_TRUE(v.has_value());
-  EXPECT_EQ(v->quantity, "velocity");
+  EXPECT_EQ(v->quantity, Quantity::velocity);
   EXPECT_EQ(v->dof, i);
   EXPECT_NEAR(v->time, ts, 1e-12);
   EXPECT_NEAR(v->value, Vp, 1e-12);
@@ -175,7 +175,7 @@ TEST(VerifierPanda, AccelerationPeakAtSegmentBoundary) {
   b.joint(i, {kReady[i], 0, 0}, {{j, d}, {-j, d}});
   const auto v = verify(b.make(), m);
   ASSERT_TRUE(v.has_value());
-  EXPECT_EQ(v->quantity, "acceleration");
+  EXPECT_EQ(v->quantity, Quantity::acceleration);
   EXPECT_EQ(v->dof, i);
   EXPECT_NEAR(v->time, d, 1e-12);
   EXPECT_NEAR(v->value, A + 0.3, 1e-9);
@@ -193,7 +193,7 @@ TEST(VerifierPanda, JerkSegment) {
   b.joint(i, {kReady[i], 0, 0}, {{0, 0.01}, {1.2 * J, 1e-3}, {-1.2 * J, 1e-3}});
   const auto v = verify(b.make(), m);
   ASSERT_TRUE(v.has_value());
-  EXPECT_EQ(v->quantity, "jerk");
+  EXPECT_EQ(v->quantity, Quantity::jerk);
   EXPECT_EQ(v->dof, i);
   EXPECT_NEAR(v->time, 0.01, 1e-12);
   EXPECT_DOUBLE_EQ(v->value, 1.2 * J);
@@ -231,7 +231,7 @@ TEST(VerifierPanda, TorqueFirstCrossing) {
   ASSERT_GT(t_ref, 0.05) << "the scenario must start within the torque limits and cross later";
   const auto v = verify(t, m, opt);
   ASSERT_TRUE(v.has_value());
-  EXPECT_EQ(v->quantity, "torque");
+  EXPECT_EQ(v->quantity, Quantity::torque);
   EXPECT_EQ(v->dof, j_ref);
   EXPECT_GE(v->time, t_ref - 1e-5);
   EXPECT_LE(v->time, t_ref + opt.dt + 1e-9);
@@ -263,7 +263,7 @@ TEST(VerifierPanda, CartesianSpeedFirstCrossing) {
   opt.dt = 1e-3;
   const auto v = verify(t, m, opt);
   ASSERT_TRUE(v.has_value());
-  EXPECT_EQ(v->quantity, "cartesian_speed");
+  EXPECT_EQ(v->quantity, Quantity::cartesian_speed);
   EXPECT_EQ(v->dof, -1);
   EXPECT_GE(v->time, tc - 1e-9);
   EXPECT_LE(v->time, tc + opt.dt + 1e-9);
@@ -295,7 +295,7 @@ TEST(VerifierPanda, CartesianPrefilterSameOutcome) {
     EXPECT_EQ(a->dof, c->dof) << "trial " << trial;
     EXPECT_EQ(a->time, c->time) << "trial " << trial;
     EXPECT_EQ(a->value, c->value) << "trial " << trial;
-    cart += a->quantity == "cartesian_speed";
+    cart += a->quantity == Quantity::cartesian_speed;
   }
   std::printf("cartesian_speed first: %d, no violation: %d of 300\n", cart, none);
   EXPECT_GT(cart, 0);
@@ -339,7 +339,7 @@ TEST(VerifierPanda, FirstFoundViolationsAreReal) {
       ++none;
       continue;
     }
-    if (a->quantity != "cartesian_speed") continue;
+    if (a->quantity != Quantity::cartesian_speed) continue;
     ++cart;
     const double k = std::round(a->time / first.dt);
     bool boundary = false;
@@ -441,7 +441,7 @@ TEST(VerifierPanda, IntervalBoundsSameOutcome) {
     EXPECT_EQ(a->dof, c->dof) << "trial " << trial;
     EXPECT_EQ(a->time, c->time) << "trial " << trial;
     EXPECT_EQ(a->value, c->value) << "trial " << trial;
-    ++counts[a->quantity == "torque" ? 0 : 1];
+    ++counts[a->quantity == Quantity::torque ? 0 : 1];
   }
   std::printf("torque first: %d, other first: %d, no violation: %d of 300\n", counts[0], counts[1], counts[2]);
   EXPECT_GT(counts[0], 20);

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "throwkit/status.hpp"
 #include "throwkit/trajectory.hpp"
 #include "throwkit/types.hpp"
 
@@ -36,8 +37,9 @@ struct ReleaseCommand {
 };
 
 struct ThrowPlan {
+  PlanStatus status = PlanStatus::no_candidate;  ///< how the query ended (ok: a verified throw)
   bool feasible = false;
-  std::string reason;
+  std::string reason;  ///< human-readable detail of the status; never parsed
   TargetBox box;
   ThrowCandidate candidate;
   ReleaseInfo release;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "throwkit/plugin.hpp"
+#include "throwkit/status.hpp"
 #include "throwkit/types.hpp"
 
 namespace throwkit {
@@ -78,7 +79,19 @@ struct TrajectoryRequest {
   bool braking = true;  ///< append a tail that brings every DoF to rest within limits
 };
 
+/// How a trajectory generation ended.
+enum class TrajectoryStatus {
+  ok,
+  no_profile,        ///< no motion within the kinematic limits reaches the target (failing DoF set)
+  position_limits,   ///< the motion (or its braking tail) leaves a joint range (failing DoF set)
+  dynamic_limits,    ///< torque, Cartesian speed or height cannot be kept (quantity set)
+  solver_failed,     ///< the optimiser did not converge to a valid trajectory
+};
+
 struct TrajectoryResult {
+  TrajectoryStatus status = TrajectoryStatus::no_profile;
+  int failing_dof = -1;                 ///< 0-based DoF the failure is about, -1 if none
+  Quantity quantity = Quantity::none;   ///< the limit that failed, when known
   bool ok = false;
   std::string reason;  ///< why not, naming the DoF and time when there is one
   Trajectory trajectory;

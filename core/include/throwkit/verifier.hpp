@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "throwkit/status.hpp"
 #include "throwkit/trajectory.hpp"
 
 namespace throwkit {
@@ -41,7 +42,7 @@ struct VerifyOptions {
 };
 
 struct Violation {
-  std::string quantity;  ///< "position", "velocity", "acceleration", "jerk", "torque", "cartesian_speed", "continuity"
+  Quantity quantity = Quantity::none;  ///< position, velocity, acceleration, jerk, torque, cartesian_speed, continuity
   int dof = -1;          ///< joint index (-1 for Cartesian)
   double time = 0, value = 0, limit = 0;
   std::string message() const;

@@ -1,0 +1,70 @@
+#pragma once
+// Typed outcomes: what a plan query ended with, and why a candidate was rejected. Code decides on
+// these enums; the human-readable `reason` strings beside them are for people and never parsed.
+#include <cmath>
+#include <string>
+#include <string_view>
+
+namespace throwkit {
+
+/// How a plan query ended. Exactly one value; `ok` is the only one with a trajectory.
+enum class PlanStatus {
+  ok,                    ///< a verified throw
+  invalid_query,         ///< the query cannot be thrown at as posed (e.g. the box under the mounting surface)
+  no_candidate,          ///< the proposers found no release state for this target
+  none_landing,          ///< every candidate's release, as its trajectory produces it, misses the box
+  none_within_limits,    ///< every trajectory tried breaks a limit (generation or verification)
+  none_collision_free,   ///< trajectories within limits exist, every one collides (checking plugins)
+  window_not_covered,    ///< delay-robust: no verified plan covers the effector's required window
+  budget_exhausted,      ///< max_trajectories reached before any candidate was verified
+  command_before_start,  ///< the release command would have to precede the trajectory while moving
+};
+
+/// Stable lower-case name of a status ("ok", "no_candidate", ...), as written in the plan JSON.
+std::string_view to_string(PlanStatus s);
+/// Inverse of to_string; throws throwkit::Error naming the text and the valid names.
+PlanStatus plan_status_from_string(std::string_view name);
+
+/// The quantity a limit or check is about.
+enum class Quantity {
+  none,
+  position,
+  velocity,
+  acceleration,
+  jerk,
+  torque,
+  cartesian_speed,
+  continuity,
+  height,        ///< clearance above the mounting surface
+  collision,
+  landing,
+  pressure,
+  exit_speed,
+  size,
+};
+std::string_view to_string(Quantity q);
+
+/// The pipeline stage that rejected a candidate.
+enum class Stage {
+  proposal,      ///< proposer (candidate generation)
+  filter,        ///< cheap checks before any trajectory (sizes, joint limits at release)
+  trajectory,    ///< trajectory generation (incl. the delay-robust window construction)
+  landing,       ///< the release state flown forward misses the box
+  verification,  ///< the verifier (kinematic limits, torque, Cartesian speed)
+  check,         ///< a checking plugin (e.g. collisions)
+  window,        ///< delay-robust window coverage
+  command,       ///< the release command's timing
+};
+std::string_view to_string(Stage s);
+
+/// Why one candidate was rejected: typed fields for code, `detail` for people.
+struct Rejection {
+  Stage stage = Stage::proposal;
+  Quantity quantity = Quantity::none;
+  int joint = -1;        ///< 0-based DoF index, -1 when not about one joint
+  double time = NAN;     ///< trajectory time (s), NaN when not about a time
+  std::string source;    ///< plugin alias or component that rejected it ("feasibility/fcl", "verifier")
+  std::string detail;    ///< human-readable; never parsed
+};
+
+}  // namespace throwkit
