@@ -1,5 +1,5 @@
-// `throwkit plan`: box in, verified throw out. Exit 0 feasible, 2 infeasible (with the reason),
-// 1 malformed input.
+// `throwkit plan`: box in, verified throw out. Exit 0 feasible, 2 infeasible (with the status
+// name and the reason on stderr; the JSON's "status"), 1 malformed input.
 #include <fstream>
 
 #include "command.hpp"
@@ -58,7 +58,7 @@ CommandRegistration reg_plan(40, [](CLI::App& app) {
                 << plan.timing_ms["total"] << " ms\n";
     }
     if (!plan.feasible) {
-      std::cerr << "throwkit: infeasible: " << plan.reason << "\n";
+      std::cerr << "throwkit: infeasible (" << to_string(plan.status) << "): " << plan.reason << "\n";
       throw Exit{kExitInfeasible};
     }
   });

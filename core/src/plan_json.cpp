@@ -45,10 +45,28 @@ nlohmann::json trajectory_json(const Trajectory& traj, double dt, int arm_dofs, 
   return j;
 }
 
+nlohmann::json rejections_json(const std::vector<RejectionCount>& rejections) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const RejectionCount& r : rejections) {
+    nlohmann::json e = {{"stage", to_string(r.first.stage)},
+                        {"source", r.first.source},
+                        {"quantity", to_string(r.first.quantity)},
+                        {"count", r.count},
+                        {"detail", r.first.detail}};
+    if (r.first.part != MotionPart::none) e["part"] = to_string(r.first.part);
+    if (r.first.joint >= 0) e["joint"] = r.first.joint;
+    if (std::isfinite(r.first.time)) e["time"] = r.first.time;
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
 nlohmann::json plan_json(const ThrowPlan& p, const RobotModel& robot) {
   nlohmann::json j;
+  j["status"] = to_string(p.status);
   j["feasible"] = p.feasible;
   j["reason"] = p.reason;
+  j["rejections"] = rejections_json(p.rejections);
   j["target"] = vec3(p.box.center);
   j["box_size"] = {p.box.size.x(), p.box.size.y()};
   j["candidates"] = p.candidates;

@@ -248,29 +248,90 @@ std::pair<double, double> Planner::reachable_distance_range(const ThrowQuery& qu
 }
 
 namespace {
-// Tallies why candidates were dropped, for the infeasible reason.
-struct Reasons {
-  std::map<std::string, std::pair<int, std::string>> by_stage;  // stage -> (count, first detail)
-  void add(const std::string& stage, const std::string& detail) {
-    auto& e = by_stage[stage];
-    if (e.first++ == 0) e.second = detail;
-  }
-  /// The same; the detail is only formatted for a stage's first rejection.
+// Counts rejected candidates into ThrowPlan::rejections: one record per (stage, source, quantity,
+// part), in order of first occurrence, holding the first rejection of its kind.
+class RejectionTally {
+ public:
+  explicit RejectionTally(std::vector<RejectionCount>& out) : out_(out) {}
+  /// Counts one rejection; `detail()` (returning the human-readable text) is only called for the
+  /// first rejection of its kind.
   template <class F>
-  void add_lazy(const std::string& stage, F&& detail) {
-    auto& e = by_stage[stage];
-    if (e.first++ == 0) e.second = detail();
+  void add(Stage stage, Quantity quantity, MotionPart part, std::string_view source, int joint, double time,
+           F&& detail) {
+    for (RejectionCount& r : out_)
+      if (r.first.stage == stage && r.first.quantity == quantity && r.first.part == part && r.first.source == source) {
+        ++r.count;
+        return;
+      }
+    out_.push_back({Rejection{stage, quantity, part, joint, time, std::string(source), detail()}, 1});
   }
-  std::string str() const {
-    std::ostringstream os;
-    bool first = true;
-    for (const auto& [stage, e] : by_stage) {
-      os << (first ? "" : "; ") << e.first << " rejected by " << stage << " (first: " << e.second << ")";
-      first = false;
-    }
-    return os.str();
-  }
+
+ private:
+  std::vector<RejectionCount>& out_;
 };
+
+// The name of a rejection's kind in the infeasible reason ("landing check", "verifier [torque in
+// the window]", a checking plugin's alias, ...).
+std::string rejection_label(const Rejection& r) {
+  switch (r.stage) {
+    case Stage::filter:
+      return r.quantity == Quantity::size       ? "size check"
+             : r.quantity == Quantity::position ? "joint position limits"
+                                                : "joint velocity limits";
+    case Stage::trajectory: {
+      if (r.part == MotionPart::none) return "trajectory generation";
+      std::string part(to_string(r.part));
+      if (r.part == MotionPart::window)
+        part += r.quantity == Quantity::cartesian_speed ? " cartesian speed"
+                : r.quantity == Quantity::acceleration  ? " acceleration"
+                : r.quantity == Quantity::position      ? " position limits"
+                                                        : " velocity limits";
+      return "trajectory generation [" + part + "]";
+    }
+    case Stage::landing: return "landing check";
+    case Stage::verification:
+      if (r.part == MotionPart::none) return "verifier";
+      return "verifier [" + std::string(to_string(r.quantity)) + " in the " + std::string(to_string(r.part)) + "]";
+    default: return r.source;
+  }
+}
+
+// "N rejected by <label> (first: <detail>)" per label, in label order, "; "-separated: the counts
+// of every record with that label and the detail of the first of them.
+std::string rejection_reason(const std::vector<RejectionCount>& rejections) {
+  std::map<std::string, std::pair<int, const std::string*>> by_label;
+  for (const RejectionCount& r : rejections) {
+    auto [it, fresh] = by_label.try_emplace(rejection_label(r.first), 0, &r.first.detail);
+    it->second.first += r.count;
+  }
+  std::ostringstream os;
+  bool first = true;
+  for (const auto& [label, e] : by_label) {
+    os << (first ? "" : "; ") << e.first << " rejected by " << label << " (first: " << *e.second << ")";
+    first = false;
+  }
+  return os.str();
+}
+
+// The status of a query whose candidates were all rejected: budget_exhausted when the trajectory
+// budget left candidates untried, else the furthest stage a candidate reached (a checking plugin,
+// then the limits of trajectory generation or verification, then the landing check; only the
+// release-state filters: the limits).
+PlanStatus none_verified_status(const std::vector<RejectionCount>& rejections, bool budget_hit) {
+  if (budget_hit) return PlanStatus::budget_exhausted;
+  bool check = false, limits = false, landing = false;
+  for (const RejectionCount& r : rejections) {
+    check |= r.first.stage == Stage::check;
+    limits |= r.first.stage == Stage::trajectory || r.first.stage == Stage::verification;
+    landing |= r.first.stage == Stage::landing;
+  }
+  if (check) return PlanStatus::none_collision_free;
+  if (limits) return PlanStatus::none_within_limits;
+  if (landing) return PlanStatus::none_landing;
+  return PlanStatus::none_within_limits;
+}
+
+const std::string kGravityFollowing = "planner/gravity_following";  // source of window rejections
 
 std::string fmt(double v, int prec = 3) {
   std::ostringstream os;
@@ -285,9 +346,26 @@ namespace {
 // had been flying, follow its free-flight arc through the release until `w2` after (tool point
 // acceleration = gravity, from J qdd = a - Jdot qd), then brake. Every release in the window
 // leaves the object on the same flight.
-TrajectoryResult gravity_following(const Setup& setup, const KinematicLimits& lim, const ThrowCandidate& c,
-                                   const JointState& start, double w1n, double w2n, double box_z) {
-  TrajectoryResult out;
+// The result: the motion, or the part whose construction failed with result.quantity and
+// result.failing_dof naming what broke (the generator's own for the approach and the braking).
+struct RobustMotion {
+  TrajectoryResult result;
+  MotionPart part = MotionPart::none;
+};
+
+RobustMotion fail_window(TrajectoryStatus status, Quantity quantity, int dof, std::string reason) {
+  RobustMotion m;
+  m.part = MotionPart::window;
+  m.result.status = status;
+  m.result.quantity = quantity;
+  m.result.failing_dof = dof;
+  m.result.reason = std::move(reason);
+  return m;
+}
+
+RobustMotion gravity_following(const Setup& setup, const KinematicLimits& lim, const ThrowCandidate& c,
+                               const JointState& start, double w1n, double w2n, double box_z) {
+  RobustMotion out;
   const RobotModel& m = setup.robot;
   const int na = m.dof(), n = m.total_dof();
   RobotWorkspace ws(m);
@@ -327,11 +405,10 @@ TrajectoryResult gravity_following(const Setup& setup, const KinematicLimits& li
   double shift = 0;
   if (arc_peak(0) > cap && a_des.squaredNorm() > 0)
     shift = std::clamp(-v_rel.dot(a_des) / a_des.squaredNorm() - 0.5 * (w2n - w1n), -0.05, 0.05);
-  if (arc_peak(shift) > cap) {
-    out.reason = "window cartesian speed: the arc reaches " + std::to_string(arc_peak(shift)) +
-                 " m/s in the window > 98 % of the cap " + std::to_string(m.cartesian.max_speed) + " m/s";
-    return out;
-  }
+  if (arc_peak(shift) > cap)
+    return fail_window(TrajectoryStatus::dynamic_limits, Quantity::cartesian_speed, -1,
+                       "window cartesian speed: the arc reaches " + std::to_string(arc_peak(shift)) +
+                           " m/s in the window > 98 % of the cap " + std::to_string(m.cartesian.max_speed) + " m/s");
   const double w1 = w1n - shift, w2 = w2n + shift;  // the window around the candidate state
   // Joint motion through the window for a release joint velocity qd (Jp qd = v_rel): the least
   // acceleration relative to each joint's limit, qdd = D y with y the minimum-norm solution of
@@ -526,11 +603,10 @@ TrajectoryResult gravity_following(const Setup& setup, const KinematicLimits& li
   const Eigen::VectorXd& qd_rel = best.qd;
   const Eigen::VectorXd& qdd = best.qdd;
   for (int i = 0; i < na; ++i)
-    if (std::abs(qdd[i]) > lim.qdd_max[i]) {
-      out.reason = "window acceleration: joint " + std::to_string(i + 1) + " needs " +
-                   std::to_string(qdd[i]) + " > limit " + std::to_string(lim.qdd_max[i]);
-      return out;
-    }
+    if (std::abs(qdd[i]) > lim.qdd_max[i])
+      return fail_window(TrajectoryStatus::no_profile, Quantity::acceleration, i,
+                         "window acceleration: joint " + std::to_string(i + 1) + " needs " + std::to_string(qdd[i]) +
+                             " > limit " + std::to_string(lim.qdd_max[i]));
   auto state = [&](double tau) {
     JointState s;
     s.q = c.q + qd_rel * tau + 0.5 * qdd * tau * tau;
@@ -551,9 +627,11 @@ TrajectoryResult gravity_following(const Setup& setup, const KinematicLimits& li
     }
     if (lo < lim.q_min[i] || hi > lim.q_max[i] || std::abs(sa.qd[i]) > lim.qd_max[i] ||
         std::abs(sb.qd[i]) > lim.qd_max[i]) {
-      out.reason = std::string("window ") + (lo < lim.q_min[i] || hi > lim.q_max[i] ? "position" : "velocity") +
-                   " limits: gravity-following window leaves the limits of joint " + std::to_string(i + 1);
-      return out;
+      const bool position = lo < lim.q_min[i] || hi > lim.q_max[i];
+      return fail_window(position ? TrajectoryStatus::position_limits : TrajectoryStatus::no_profile,
+                         position ? Quantity::position : Quantity::velocity, i,
+                         std::string("window ") + (position ? "position" : "velocity") +
+                             " limits: gravity-following window leaves the limits of joint " + std::to_string(i + 1));
     }
   }
   // The time-optimal joint approach can pass the tool's Cartesian speed cap mid-way (joints
@@ -585,12 +663,16 @@ TrajectoryResult gravity_following(const Setup& setup, const KinematicLimits& li
     }
   }
   if (!approach.ok) {
-    out.reason = "approach: to the window start: " + approach.reason;
+    out.result = std::move(approach);
+    out.result.reason = "approach: to the window start: " + out.result.reason;
+    out.part = MotionPart::approach;
     return out;
   }
   TrajectoryResult brake = setup.trajectory->generate({sb, sb, true}, lim);
   if (!brake.ok) {
-    out.reason = "braking: after the window: " + brake.reason;
+    out.result = std::move(brake);
+    out.result.reason = "braking: after the window: " + out.result.reason;
+    out.part = MotionPart::braking;
     return out;
   }
   Trajectory window(n);
@@ -601,9 +683,10 @@ TrajectoryResult gravity_following(const Setup& setup, const KinematicLimits& li
   t.append_trajectory(window);
   t.append_trajectory(brake.trajectory);
   t.set_times(t_rel, t.duration());
-  out.ok = true;
-  out.trajectory = std::move(t);
-  out.compute_seconds = approach.compute_seconds + brake.compute_seconds;
+  out.result.ok = true;
+  out.result.status = TrajectoryStatus::ok;
+  out.result.trajectory = std::move(t);
+  out.result.compute_seconds = approach.compute_seconds + brake.compute_seconds;
   return out;
 }
 }  // namespace
@@ -639,7 +722,8 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
 
   // ---- cheap filters: limits, sizes, landing in the box (the object's centre, flown forward)
   t0 = Clock::now();
-  Reasons reasons;
+  RejectionTally reasons(plan.rejections);
+  bool budget_hit = false;  // max_trajectories left a candidate (or a re-timed variant) untried
   RobotWorkspace ws(m);
   Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, m.dof());
   struct Scored {
@@ -650,16 +734,19 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
   for (size_t i = 0; i < cands.size(); ++i) {
     const auto& c = cands[i];
     if (c.q.size() != n || c.qd.size() != n) {
-      reasons.add("size check", c.source + " gave " + std::to_string(c.q.size()) + " joints");
+      reasons.add(Stage::filter, Quantity::size, MotionPart::none, "planner", -1, NAN,
+                  [&] { return c.source + " gave " + std::to_string(c.q.size()) + " joints"; });
       continue;
     }
     bool ok = true;
     for (int k = 0; k < n && ok; ++k) {
       if (c.q[k] < limits_.q_min[k] - 1e-9 || c.q[k] > limits_.q_max[k] + 1e-9) {
-        reasons.add("joint position limits", "joint " + std::to_string(k + 1) + " = " + fmt(c.q[k]));
+        reasons.add(Stage::filter, Quantity::position, MotionPart::none, "planner", k, NAN,
+                    [&] { return "joint " + std::to_string(k + 1) + " = " + fmt(c.q[k]); });
         ok = false;
       } else if (std::abs(c.qd[k]) > limits_.qd_max[k] + 1e-9) {
-        reasons.add("joint velocity limits", "joint " + std::to_string(k + 1) + " qd = " + fmt(c.qd[k]));
+        reasons.add(Stage::filter, Quantity::velocity, MotionPart::none, "planner", k, NAN,
+                    [&] { return "joint " + std::to_string(k + 1) + " qd = " + fmt(c.qd[k]); });
         ok = false;
       }
     }
@@ -669,6 +756,7 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
   plan.timing_ms["filters"] = ms_since(t0);
 
   if (order.empty() && cands.empty()) {
+    plan.status = PlanStatus::no_candidate;
     plan.feasible = false;
     auto range = reachable_distance_range(q);
     const double dist = q.box.center.head<2>().norm();
@@ -715,12 +803,13 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
     if (overshoot)
       *overshoot = viol && viol->quantity == Quantity::cartesian_speed && viol->time < t_rel ? viol->value / viol->limit : 0.0;
     if (viol) {
-      std::string stage = "verifier";
-      if (opt_.robust)  // which part of the robust motion breaks which limit
-        stage += " [" + std::string(to_string(viol->quantity)) + (viol->time < t_rel - w1 - 1e-9 ? " in the approach]"
-                                          : viol->time > t_rel + w2 + 1e-9 ? " in the braking]"
-                                                                           : " in the window]");
-      reasons.add_lazy(stage, [&] { return viol->message(); });
+      MotionPart part = MotionPart::none;
+      if (opt_.robust)  // which part of the robust motion breaks the limit
+        part = viol->time < t_rel - w1 - 1e-9   ? MotionPart::approach
+               : viol->time > t_rel + w2 + 1e-9 ? MotionPart::braking
+                                                : MotionPart::window;
+      reasons.add(Stage::verification, viol->quantity, part, "verifier", viol->dof, viol->time,
+                  [&] { return viol->message(); });
       return false;
     }
     tt = Clock::now();
@@ -729,7 +818,9 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
       if (!f->capabilities().checks) continue;
       CheckResult cr = f->check(q, c, &traj);
       if (!cr.ok) {
-        reasons.add(f->alias(), cr.reason);
+        // checking plugins report collisions (CheckResult names no quantity)
+        reasons.add(Stage::check, Quantity::collision, MotionPart::none, f->alias(), -1, cr.time,
+                    [&] { return cr.reason; });
         checks_ok = false;
         break;
       }
@@ -766,22 +857,26 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
     req.target = {c.q, c.qd, Eigen::VectorXd::Zero(n)};
     req.braking = true;
     auto tt = Clock::now();
-    res = opt_.robust ? gravity_following(setup_, limits_, c, current, w1, w2, q.box.center.z())
-                      : setup_.trajectory->generate(req, level ? level_limits(c, level) : limits_);
+    MotionPart part = MotionPart::none;  // robust: the part of the construction that failed
+    if (opt_.robust) {
+      RobustMotion rm = gravity_following(setup_, limits_, c, current, w1, w2, q.box.center.z());
+      res = std::move(rm.result);
+      part = rm.part;
+    } else {
+      res = setup_.trajectory->generate(req, level ? level_limits(c, level) : limits_);
+    }
     t_traj += ms_since(tt);
     ++plan.trajectories;
     if (!res.ok) {
-      // robust: the stage inside the gravity-following construction (text before the first ':')
-      std::string stage = "trajectory generation";
-      if (opt_.robust) stage += " [" + res.reason.substr(0, res.reason.find(':')) + "]";
-      reasons.add(stage, res.reason);
+      const std::string& source = part == MotionPart::window ? kGravityFollowing : setup_.trajectory->alias();
+      reasons.add(Stage::trajectory, res.quantity, part, source, res.failing_dof, NAN, [&] { return res.reason; });
       return false;
     }
     Eigen::Vector3d p, v;
     release_state_at(setup_, ws, res.trajectory, res.trajectory.target_time(), p, v);
     lc = check_landing(*setup_.flight, setup_.object, q.box, p, v, opt_.landing_tolerance);
     if (!lc.in_box) {
-      reasons.add_lazy("landing check", [&] {
+      reasons.add(Stage::landing, Quantity::landing, MotionPart::none, "planner", -1, NAN, [&] {
         return "lands at (" + fmt(lc.landing.x()) + ", " + fmt(lc.landing.y()) + "), margin " + fmt(lc.margin) + " m";
       });
       return false;
@@ -818,6 +913,7 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
       if (g.pending) {  // a re-timed variant due: generate it now and queue it by its release time
         TrajectoryResult res;
         LandingCheck lc;
+        budget_hit |= plan.trajectories >= opt_.max_trajectories;
         if (plan.trajectories < opt_.max_trajectories && generate_and_land(cands[g.idx], res, lc, g.level)) {
           const double t_rel = res.trajectory.target_time();
           queue.push_back({t_rel, g.pos, g.idx, std::move(res.trajectory), lc, g.level});
@@ -845,7 +941,10 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
       best_landing = g.lc;
       break;
     }
-    if (!more) break;
+    if (!more) {
+      budget_hit |= k < order.size();
+      break;
+    }
     const auto& s = order[k++];
     TrajectoryResult res;
     LandingCheck lc;
@@ -865,14 +964,20 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
       // largest margin: candidates come by speed margin, the first verified is taken; robust with
       // cost: margin compares every candidate (the least margin over the window)
       if (opt_.cost == PlannerOptions::Cost::LargestMargin && !opt_.robust && best >= 0) break;
-      if (plan.trajectories >= opt_.max_trajectories) break;
+      if (plan.trajectories >= opt_.max_trajectories) {
+        budget_hit = true;
+        break;
+      }
     }
     const ThrowCandidate& c = cands[s.idx];
     TrajectoryResult res;
     LandingCheck lc;
     bool verified = false;
     for (int level = 0; level >= 0;) {
-      if (level > 0 && !opt_.exhaustive && plan.trajectories >= opt_.max_trajectories) break;
+      if (level > 0 && !opt_.exhaustive && plan.trajectories >= opt_.max_trajectories) {
+        budget_hit = true;
+        break;
+      }
       if (!generate_and_land(c, res, lc, level)) break;
       double overshoot = 0;
       verified = verify_and_check(c, res.trajectory, res.trajectory.target_time(), &overshoot);
@@ -905,13 +1010,15 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
   plan.timing_ms["checks"] = t_check;
 
   if (best < 0) {
+    plan.status = none_verified_status(plan.rejections, budget_hit);
     plan.feasible = false;
-    plan.reason = std::to_string(cands.size()) + " candidates, none verified: " + reasons.str();
+    plan.reason = std::to_string(cands.size()) + " candidates, none verified: " + rejection_reason(plan.rejections);
     plan.timing_ms["total"] = ms_since(t_start);
     return plan;
   }
 
   // ---- the plan
+  plan.status = PlanStatus::ok;
   plan.feasible = true;
   plan.candidate = cands[best];
   plan.trajectory = best_traj;
@@ -930,6 +1037,7 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
     // state that long first (a valid trajectory piece); while moving, that is impossible.
     const double hold = -plan.command.command_time;
     if (current.qd.norm() > 0 || current.qdd.norm() > 0) {
+      plan.status = PlanStatus::command_before_start;
       plan.feasible = false;
       plan.reason = "the release command must be sent " + fmt(hold) +
                     " s before the trajectory starts (opening delay " + fmt(plan.command.expected_delay) +

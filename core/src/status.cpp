@@ -70,4 +70,14 @@ std::string_view to_string(Stage s) {
   return "unknown";
 }
 
+std::string_view to_string(MotionPart p) {
+  switch (p) {
+    case MotionPart::none: return "none";
+    case MotionPart::approach: return "approach";
+    case MotionPart::window: return "window";
+    case MotionPart::braking: return "braking";
+  }
+  return "unknown";
+}
+
 }  // namespace throwkit

@@ -5,8 +5,12 @@
 
 #include "cli_util.hpp"
 
+#include <unistd.h>
+
 #include <array>
 #include <cmath>
+#include <filesystem>
+#include <functional>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -15,6 +19,7 @@
 #include "throwkit/plan_json.hpp"
 #include "throwkit/planner.hpp"
 #include "throwkit/verifier.hpp"
+#include <yaml-cpp/yaml.h>
 
 using namespace throwkit;
 
@@ -270,6 +275,146 @@ TEST(Planner, InfeasibleTargetSaysWhy) {
   EXPECT_NE(p.reason.find("Reachable distances"), std::string::npos) << p.reason;
 }
 
+// ---- typed outcomes: every status the finger planner can end with, from real queries
+
+namespace throwkit {
+// gtest prints statuses by name
+inline void PrintTo(PlanStatus s, std::ostream* os) { *os << to_string(s); }
+}  // namespace throwkit
+
+namespace {
+// The status agrees with `feasible`, and each rejection record's first detail is in the reason.
+void expect_consistent(const ThrowPlan& p) {
+  EXPECT_EQ(p.feasible, p.status == PlanStatus::ok) << to_string(p.status);
+  for (const RejectionCount& r : p.rejections) {
+    EXPECT_GT(r.count, 0);
+    EXPECT_NE(p.reason.find("(first: " + r.first.detail + ")"), std::string::npos)
+        << "record " << to_string(r.first.stage) << "/" << r.first.source << " not in: " << p.reason;
+  }
+}
+
+int rejected(const ThrowPlan& p, Stage stage) {
+  int n = 0;
+  for (const RejectionCount& r : p.rejections) n += r.first.stage == stage ? r.count : 0;
+  return n;
+}
+
+Fixture with_options(const std::string& cfg, const std::function<void(PlannerOptions&)>& edit) {
+  Fixture f(cfg);
+  PlannerOptions o = load_planner_options(f.setup->config);
+  edit(o);
+  f.planner = std::make_unique<Planner>(*f.setup, o);
+  return f;
+}
+}  // namespace
+
+TEST(PlannerStatus, FarTargetHasNoCandidate) {
+  auto& f = ball();
+  ThrowPlan p = f.planner->plan(f.planner->make_query(Eigen::Vector3d(4.0, 0.0, -0.2)));
+  EXPECT_EQ(p.status, PlanStatus::no_candidate);
+  EXPECT_EQ(p.candidates, 0);
+  EXPECT_TRUE(p.rejections.empty());
+  expect_consistent(p);
+}
+
+// Target i = 377 of bench_plan_dump on panda_ball (seed 1): above the table next to the base;
+// every trajectory within the limits collides.
+TEST(PlannerStatus, TargetNextToTheBaseCollides) {
+  auto& f = ball();
+  const Eigen::Vector3d t(-0x1.6b7bea65c55afp-3, -0x1.eb079c3aaa8fcp-4, 0x1.4b5d959a4034p-3);
+  ThrowPlan p = f.planner->plan(f.planner->make_query(t));
+  EXPECT_EQ(p.status, PlanStatus::none_collision_free) << p.reason;
+  EXPECT_GT(rejected(p, Stage::check), 0);
+  for (const RejectionCount& r : p.rejections)
+    if (r.first.stage == Stage::check) {
+      EXPECT_EQ(r.first.source, "feasibility/fcl");
+    }
+  expect_consistent(p);
+}
+
+// A landing tolerance wider than the opening: every release misses the (shrunk) box. Where every
+// trajectory was generated, that is the status; where one failed within the limits, those rank
+// higher (none_within_limits).
+TEST(PlannerStatus, EveryReleaseMissesTheShrunkOpening) {
+  static Fixture f = with_options("configs/panda_ball.yaml", [](PlannerOptions& o) { o.landing_tolerance = 0.2; });
+  int landing = 0;
+  for (const auto& target : experiment_targets(20, 7)) {
+    ThrowPlan p = f.planner->plan(f.planner->make_query(target));
+    expect_consistent(p);
+    EXPECT_NE(p.status, PlanStatus::ok);
+    if (p.candidates == 0) continue;
+    EXPECT_EQ(rejected(p, Stage::landing) + rejected(p, Stage::trajectory), p.trajectories) << p.reason;
+    if (rejected(p, Stage::trajectory) > 0) {
+      EXPECT_EQ(p.status, PlanStatus::none_within_limits) << p.reason;
+      continue;
+    }
+    ++landing;
+    EXPECT_EQ(p.status, PlanStatus::none_landing) << p.reason;
+    ASSERT_FALSE(p.rejections.empty());
+    EXPECT_EQ(p.rejections[0].first.quantity, Quantity::landing);
+  }
+  EXPECT_GT(landing, 0);
+}
+
+// Target i = 1 of bench_plan_dump on panda_ball_robust (seed 1): every candidate's
+// gravity-following window needs more joint acceleration (or velocity) than the limits give.
+TEST(PlannerStatus, RobustWindowsBreakTheLimits) {
+  Fixture f("configs/panda_ball_robust.yaml");
+  const Eigen::Vector3d t(-0x1.1ae43e66b6a67p+0, -0x1.1db607fc1f576p-1, -0x1.755ff9fb43aecp-3);
+  ThrowPlan p = f.planner->plan(f.planner->make_query(t));
+  EXPECT_EQ(p.status, PlanStatus::none_within_limits) << p.reason;
+  EXPECT_EQ(rejected(p, Stage::trajectory), p.candidates);
+  ASSERT_FALSE(p.rejections.empty());
+  const Rejection& first = p.rejections[0].first;
+  EXPECT_EQ(first.part, MotionPart::window);
+  EXPECT_EQ(first.quantity, Quantity::acceleration);
+  EXPECT_EQ(first.joint, 0);  // "joint 1" in the reason
+  EXPECT_NE(p.reason.find("rejected by trajectory generation [window acceleration] (first: window acceleration: joint 1 "),
+            std::string::npos)
+      << p.reason;
+  expect_consistent(p);
+}
+
+// max_trajectories = 1: where the first candidate's trajectory fails, the search stops with
+// candidates untried.
+TEST(PlannerStatus, OneTrajectoryBudgetIsExhausted) {
+  static Fixture f = with_options("configs/panda_ball.yaml", [](PlannerOptions& o) { o.max_trajectories = 1; });
+  int exhausted = 0, ok = 0;
+  for (const auto& target : experiment_targets(40, 7)) {
+    ThrowPlan p = f.planner->plan(f.planner->make_query(target));
+    expect_consistent(p);
+    EXPECT_LE(p.trajectories, 1);
+    if (p.status == PlanStatus::budget_exhausted) {
+      ++exhausted;
+      EXPECT_EQ(p.trajectories, 1);
+      EXPECT_GT(p.candidates, 1);
+      EXPECT_EQ(p.reason.rfind(std::to_string(p.candidates) + " candidates, none verified: ", 0), 0u) << p.reason;
+    }
+    ok += p.status == PlanStatus::ok;
+  }
+  std::printf("max_trajectories 1: %d ok, %d budget_exhausted of 40\n", ok, exhausted);
+  EXPECT_GT(exhausted, 0);
+  EXPECT_GT(ok, 0);
+}
+
+// An opening delay of 1.5 s is longer than the time to the throw: from rest the start state is
+// held first; while moving the command would precede the trajectory.
+TEST(PlannerStatus, CommandBeforeTheStartWhileMoving) {
+  Config c = load_config(kSrc + "/configs/panda_ball.yaml");
+  c.effector.params = YAML::Load("{delay_nominal: 1.5, delay_min: 1.45, delay_max: 1.55}");
+  auto setup = make_setup(c, SetupOptions{.progress = false});
+  Planner planner(*setup, load_planner_options(c));
+  ThrowQuery q = planner.make_query(*c.default_target);
+  ThrowPlan rest = planner.plan(q);
+  ASSERT_EQ(rest.status, PlanStatus::ok) << rest.reason;
+  EXPECT_NEAR(rest.command.command_time, 0, 1e-12);
+  q.current.qd[0] = 0.05;  // rad/s
+  ThrowPlan moving = planner.plan(q);
+  EXPECT_EQ(moving.status, PlanStatus::command_before_start) << moving.reason;
+  EXPECT_NE(moving.reason.find("before the trajectory starts"), std::string::npos) << moving.reason;
+  expect_consistent(moving);
+}
+
 TEST(Planner, MalformedQueriesThrow) {
   auto& f = ball();
   EXPECT_THROW(f.planner->plan(f.planner->make_query(Eigen::Vector3d(NAN, 0, 0))), Error);
@@ -291,4 +436,34 @@ TEST(PlanCli, ExitCodes) {
   EXPECT_NE(out.find("--target"), std::string::npos) << out;
   out = run(std::string(THROWKIT_CLI) + " plan --config /nonexistent.yaml", code);
   EXPECT_EQ(code, 1) << out;
+}
+
+// `throwkit plan --json` carries the status by name: "ok" for a throw, the matching enum name
+// for an infeasible target (with exit code 2 and the rejection summary).
+TEST(PlanCli, JsonCarriesTheStatus) {
+  const std::string file = (std::filesystem::temp_directory_path() /
+                            ("throwkit_plan_status_" + std::to_string(::getpid()) + ".json")).string();
+  auto plan_json_of = [&](const std::string& args, int expected_code) {
+    int code = 0;
+    const std::string out = run(std::string(THROWKIT_CLI) + " plan --config " + kSrc + "/configs/panda_ball.yaml --json --out " +
+                                    file + " " + args,
+                                code);
+    EXPECT_EQ(code, expected_code) << out;
+    nlohmann::json j = nlohmann::json::parse(throwkit::test::slurp(file));
+    std::filesystem::remove(file);
+    return j;
+  };
+  nlohmann::json ok = plan_json_of("", 0);
+  EXPECT_EQ(ok["status"], "ok");
+  EXPECT_EQ(ok["feasible"], true);
+  nlohmann::json far = plan_json_of("--target 4,0,-0.2", 2);
+  EXPECT_EQ(far["status"], "no_candidate");
+  EXPECT_EQ(far["feasible"], false);
+  EXPECT_EQ(plan_status_from_string(far["status"].get<std::string>()), PlanStatus::no_candidate);
+  nlohmann::json hit = plan_json_of("--target=-0.17748244402961919,-0.11988030459420779,0.16179959179864944", 2);
+  EXPECT_EQ(hit["status"], "none_collision_free");
+  ASSERT_TRUE(hit["rejections"].is_array());
+  bool fcl = false;
+  for (const auto& r : hit["rejections"]) fcl |= r["stage"] == "check" && r["source"] == "feasibility/fcl";
+  EXPECT_TRUE(fcl) << hit["rejections"].dump();
 }

@@ -12,7 +12,7 @@
 // It also requires the robust planner to be feasible for a large share of the range (the
 // non-robust planner's share on the same targets is printed next to it): a gravity-following
 // mode feasible only for a few targets would pass the per-plan checks vacuously. For the
-// infeasible targets it prints how many candidates each stage rejected (plan.reason tallies).
+// infeasible targets it prints how many candidates each stage rejected (plan.rejections).
 // THROWKIT_ROBUST_TARGETS=N runs N targets per object instead of 40 (e.g. 200 for the report).
 #include <gtest/gtest.h>
 
@@ -20,7 +20,7 @@
 #include <cstdlib>
 #include <map>
 #include <random>
-#include <regex>
+#include <sstream>
 
 #include "throwkit/config.hpp"
 #include "throwkit/planner.hpp"
@@ -69,14 +69,16 @@ Tally check_config(const std::string& cfg_name, const std::vector<Eigen::Vector3
     const ThrowQuery query = planner.make_query(target);
     ThrowPlan p = planner.plan(query);
     if (!p.feasible) {
-      static const std::regex re("(\\d+) rejected by ([^(]+) \\(first: ");
-      bool any = false;
-      for (std::sregex_iterator it(p.reason.begin(), p.reason.end(), re), end; it != end; ++it, any = true) {
-        auto& e = tally.stages[(*it)[2].str()];
-        e.first += std::stoi((*it)[1].str());
+      for (const RejectionCount& r : p.rejections) {
+        std::ostringstream kind;  // e.g. "trajectory planner/gravity_following [window] acceleration"
+        kind << to_string(r.first.stage) << ' ' << r.first.source;
+        if (r.first.part != MotionPart::none) kind << " [" << to_string(r.first.part) << ']';
+        kind << ' ' << to_string(r.first.quantity);
+        auto& e = tally.stages[kind.str()];
+        e.first += r.count;
         e.second += 1;
       }
-      if (!any) tally.stages[p.reason.rfind("no throw candidate", 0) == 0 ? "no throw candidate (proposers)" : p.reason].second += 1;
+      if (p.rejections.empty()) tally.stages[std::string(to_string(p.status))].second += 1;
       continue;
     }
     ++tally.feasible;

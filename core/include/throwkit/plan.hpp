@@ -4,6 +4,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "throwkit/status.hpp"
 #include "throwkit/trajectory.hpp"
@@ -36,10 +37,20 @@ struct ReleaseCommand {
   Eigen::VectorXd tool_pose;   ///< x, y, z, roll, pitch, yaw of the static tool (pneumatic)
 };
 
+/// How many candidates were rejected for one reason (stage, source, quantity, motion part), and
+/// the first of them.
+struct RejectionCount {
+  Rejection first;
+  int count = 0;
+};
+
 struct ThrowPlan {
   PlanStatus status = PlanStatus::no_candidate;  ///< how the query ended (ok: a verified throw)
-  bool feasible = false;
+  bool feasible = false;  ///< status == PlanStatus::ok
   std::string reason;  ///< human-readable detail of the status; never parsed
+  /// Why candidates were dropped, one entry per (stage, source, quantity, part) in the order each
+  /// first occurred (empty when there were no candidates).
+  std::vector<RejectionCount> rejections;
   TargetBox box;
   ThrowCandidate candidate;
   ReleaseInfo release;

@@ -16,8 +16,13 @@ class FlightModel;
 nlohmann::json trajectory_json(const Trajectory& traj, double dt, int arm_dofs,
                                double release_time = -1);
 
-/// The plan JSON: feasible, reason, release {time, q, qd, position, velocity, window},
-/// predicted_landing, gripper_command_time, candidates, timing_ms, trajectory, ...
+/// The rejection summary: an array of {stage, source, quantity, count, detail} objects (the
+/// names of the status.hpp enums), with `part`, `joint` (0-based) and `time` (s) when set.
+nlohmann::json rejections_json(const std::vector<RejectionCount>& rejections);
+
+/// The plan JSON: status (to_string of PlanStatus), feasible, reason, rejections,
+/// release {time, q, qd, position, velocity, window}, predicted_landing, gripper_command_time,
+/// candidates, timing_ms, trajectory, ...
 nlohmann::json plan_json(const ThrowPlan& plan, const RobotModel& robot);
 
 /// Writes t, q1..qn, qd1..qdn as CSV (throws throwkit::Error if the file cannot be written).

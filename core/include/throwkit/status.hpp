@@ -57,10 +57,21 @@ enum class Stage {
 };
 std::string_view to_string(Stage s);
 
+/// The part of a delay-robust (gravity-following) motion a rejection is about; `none` for a
+/// motion that is not split into parts (a plain approach to the release).
+enum class MotionPart {
+  none,
+  approach,  ///< from the current state to the start of the release window
+  window,    ///< the release window, where the tool follows the object's free-flight arc
+  braking,   ///< from the end of the window to rest
+};
+std::string_view to_string(MotionPart p);
+
 /// Why one candidate was rejected: typed fields for code, `detail` for people.
 struct Rejection {
   Stage stage = Stage::proposal;
   Quantity quantity = Quantity::none;
+  MotionPart part = MotionPart::none;
   int joint = -1;        ///< 0-based DoF index, -1 when not about one joint
   double time = NAN;     ///< trajectory time (s), NaN when not about a time
   std::string source;    ///< plugin alias or component that rejected it ("feasibility/fcl", "verifier")
