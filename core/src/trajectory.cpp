@@ -119,6 +119,17 @@ void Trajectory::append_trajectory(const Trajectory& tail) {
   duration_ = off + tail.duration_;
 }
 
+std::string_view to_string(TrajectoryStatus s) {
+  switch (s) {
+    case TrajectoryStatus::ok: return "ok";
+    case TrajectoryStatus::no_profile: return "no_profile";
+    case TrajectoryStatus::position_limits: return "position_limits";
+    case TrajectoryStatus::dynamic_limits: return "dynamic_limits";
+    case TrajectoryStatus::solver_failed: return "solver_failed";
+  }
+  return "unknown";
+}
+
 TrajectoryResult TrajectoryGenerator::generate(const TrajectoryRequest& request,
                                                const KinematicLimits& limits) const {
   const int n = limits.dofs();

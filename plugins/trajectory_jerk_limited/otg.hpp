@@ -119,10 +119,15 @@ void brake(const State& s, const Limits& lim, Profile& out);
 /// N-DoF synchronised generator; holds every buffer (construct once, reuse).
 class Otg {
  public:
-  enum class Status { Ok, InvalidStart, NoProfile, Unsynchronisable };
+  enum class Status {
+    Ok,
+    NoProfile,         ///< DoF failing_dof has no profile (its start or target state cannot be
+                       ///< kept within the velocity limit)
+    Unsynchronisable,  ///< no common duration found that DoF failing_dof can realise
+  };
   struct Output {
     Status status = Status::Ok;
-    int failing_dof = -1;
+    int failing_dof = -1;  ///< 0-based, -1 when Ok
     double duration = 0;
     int dofs = 0;
     std::array<Profile, kMaxDofs> profiles{};

@@ -50,7 +50,11 @@ TrajectoryResult generate_jerk_limited(const TrajectoryRequest& request,
     for (int k = 0; k < 2; ++k) {
       const State& x = k ? g[i] : s[i];
       const char* w = k ? "target" : "start";
-      if (std::abs(x.v) > l[i].v * (1 + 1e-12) || std::abs(x.a) > l[i].a * (1 + 1e-12)) {
+      const bool v_out = std::abs(x.v) > l[i].v * (1 + 1e-12);
+      if (v_out || std::abs(x.a) > l[i].a * (1 + 1e-12)) {
+        res.status = TrajectoryStatus::no_profile;
+        res.failing_dof = i;
+        res.quantity = v_out ? Quantity::velocity : Quantity::acceleration;
         res.reason = std::string(w) + " state of DoF " + std::to_string(i) + " (v = " + num(x.v) +
                      ", a = " + num(x.a) + ") is outside the scaled limits (v " + num(l[i].v) +
                      ", a " + num(l[i].a) + ")";
@@ -62,6 +66,10 @@ TrajectoryResult generate_jerk_limited(const TrajectoryRequest& request,
   const Otg::Output& o = otg.calculate(n, s, g, l);
   if (o.status != Otg::Status::Ok) {
     const int i = o.failing_dof;
+    // every Otg failure means no synchronised profile within the kinematic limits
+    res.status = TrajectoryStatus::no_profile;
+    res.failing_dof = i;
+    res.quantity = o.status == Otg::Status::NoProfile ? Quantity::velocity : Quantity::none;
     if (o.status == Otg::Status::NoProfile)
       res.reason = "no jerk-limited profile for DoF " + std::to_string(i) +
                    " (the start or target state cannot be kept within the velocity limit: v " +
@@ -106,11 +114,18 @@ TrajectoryResult generate_jerk_limited(const TrajectoryRequest& request,
     scaled.qddd_max[i] = l[i].j;
   }
   if (auto v = verify_kinematics(res.trajectory, scaled)) {
+    // the OTG plans within velocity, acceleration and jerk, not positions: a position violation
+    // is the expected failure; any other one means the profile is not within the limits
+    res.status = v->quantity == Quantity::position ? TrajectoryStatus::position_limits
+                                                   : TrajectoryStatus::no_profile;
+    res.failing_dof = v->dof;
+    res.quantity = v->quantity;
     res.reason = v->message() + (v->time > T ? " (in the braking tail)" : " (before the target)");
     res.compute_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     return res;
   }
   res.ok = true;
+  res.status = TrajectoryStatus::ok;
   res.compute_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return res;
 }

@@ -411,11 +411,43 @@ Trajectory build(const Nlp& P, const std::vector<double>& x) {
   return t;
 }
 
+/// The first failure of a trajectory against every limit the MPC promises (empty `what`: none).
 struct Check {
-  std::string what;      // empty: passes
-  std::string quantity;  // violation kind: torque, height, cartesian_speed, ...
+  std::string what;                    // for the reason text; empty: passes
+  Quantity quantity = Quantity::none;  // what was violated (none: no braking profile at all)
+  int dof = -1;                        // the violating DoF, -1 if not about one
+  bool no_braking_profile = false;     // no braking tail exists at any scale
   double time = 0;
 };
+
+/// The status a generation failing with `c` ends with; `from_solver`: c judges the optimiser's
+/// result (a kinematic violation then means it did not converge), else the jerk-limited one.
+TrajectoryStatus failure_status(const Check& c, bool from_solver) {
+  if (c.no_braking_profile) return TrajectoryStatus::no_profile;
+  switch (c.quantity) {
+    case Quantity::position: return TrajectoryStatus::position_limits;
+    case Quantity::torque:
+    case Quantity::cartesian_speed:
+    case Quantity::height: return TrajectoryStatus::dynamic_limits;
+    default: return from_solver ? TrajectoryStatus::solver_failed : TrajectoryStatus::no_profile;
+  }
+}
+
+void set_failure(TrajectoryResult& r, TrajectoryStatus status, int dof, Quantity quantity) {
+  r.ok = false;
+  r.status = status;
+  r.failing_dof = dof;
+  r.quantity = quantity;
+}
+void set_failure(TrajectoryResult& r, const Check& c, bool from_solver) {
+  set_failure(r, failure_status(c, from_solver), c.dof, c.quantity);
+}
+void set_ok(TrajectoryResult& r) {
+  r.ok = true;
+  r.status = TrajectoryStatus::ok;
+  r.failing_dof = -1;
+  r.quantity = Quantity::none;
+}
 
 }  // namespace
 
@@ -481,23 +513,25 @@ struct Checker {
     vo.payload_mass = prob.payload_mass;
     vo.check_torque = opt.torque_constraint;
     vo.check_cartesian = opt.cartesian_constraint;
+    auto take = [&](const Violation& v) {
+      c.what = v.message();
+      c.quantity = v.quantity;
+      c.dof = v.dof;
+      c.time = v.time + offset;
+    };
     if (auto v = verify_kinematics(t, limits, vo)) {
-      c.what = v->message();
-      c.quantity = std::string(to_string(v->quantity));
-      c.time = v->time + offset;
+      take(*v);
       return c;
     }
     if (auto v = verify(t, *prob.robot, vo)) {
-      c.what = v->message();
-      c.quantity = std::string(to_string(v->quantity));
-      c.time = v->time + offset;
+      take(*v);
       return c;
     }
     if (opt.height_constraint) {
       std::string h = check_height(t, *prob.robot, prob.min_height, opt.verify_dt);
       if (!h.empty()) {
         c.what = h;
-        c.quantity = "height";
+        c.quantity = Quantity::height;
       }
     }
     return c;
@@ -523,9 +557,9 @@ struct Checker {
         return last;
       }
     }
+    last.no_braking_profile = last.what.empty();
     last.what = "braking tail: " + (last.what.empty() ? std::string("no profile") : last.what) +
                 " (t from the start; acceleration/jerk scaled down to 0.1 without success)";
-    if (last.quantity.empty()) last.quantity = "braking";
     return last;
   }
 };
@@ -576,6 +610,7 @@ TrajectoryResult generate(const Problem& prob, const TrajectoryRequest& request,
   approach_req.braking = false;
   TrajectoryResult warm = otg::generate_jerk_limited(approach_req, limits, {});
   if (warm.trajectory.dofs() == 0) {
+    set_failure(res, warm.status, warm.failing_dof, warm.quantity);
     res.reason = "no jerk-limited warm start: " + warm.reason;
     res.compute_seconds = st.solve_seconds = elapsed();
     return res;
@@ -587,7 +622,7 @@ TrajectoryResult generate(const Problem& prob, const TrajectoryRequest& request,
   st.warm_valid = wc.what.empty();
   st.warm_violation = wc.what;
   if (st.warm_valid && !opt.always_optimize) {
-    res.ok = true;
+    set_ok(res);
     res.trajectory = std::move(warm_full);
     res.reason =
         "note: the jerk-limited warm start already satisfies every constraint; it is time-optimal "
@@ -597,6 +632,7 @@ TrajectoryResult generate(const Problem& prob, const TrajectoryRequest& request,
     return res;
   }
   if (T0 <= 0) {
+    set_failure(res, wc, false);
     res.reason = "trajectory/mpc: start equals target but the state violates: " + wc.what;
     res.compute_seconds = st.solve_seconds = elapsed();
     return res;
@@ -608,6 +644,7 @@ TrajectoryResult generate(const Problem& prob, const TrajectoryRequest& request,
     for (int i = 0; i < n; ++i) still.append(i, JerkSegment{0, 0, request.start.q[i], 0, 0, 0});
     const std::string h = check_height(still, robot, prob.min_height, 1.0);
     if (!h.empty()) {
+      set_failure(res, TrajectoryStatus::dynamic_limits, -1, Quantity::height);
       res.reason = "trajectory/mpc: start configuration violates the height constraint: " + h;
       res.compute_seconds = st.solve_seconds = elapsed();
       return res;
@@ -714,6 +751,8 @@ TrajectoryResult generate(const Problem& prob, const TrajectoryRequest& request,
 
   st.optimized = true;
   std::string last_fail = "not solved";
+  Check last_check;  // the last failure (no_braking_profile etc.); solver_failed if none
+  bool solver_error = true;
   for (int attempt = 0; attempt <= opt.retries; ++attempt) {
     for (int j = 0; j < na && P.torque; ++j) P.tau_lim[j] = robot.limits.tau_max[j] * (1.0 - torque_margin);
     P.vcart = robot.cartesian.max_speed * (1.0 - cart_margin);
@@ -753,6 +792,7 @@ TrajectoryResult generate(const Problem& prob, const TrajectoryRequest& request,
     st.constraints = static_cast<int>(P.sel.size());
     if (r < 0 && r != NLOPT_ROUNDOFF_LIMITED) {
       last_fail = std::string("NLopt SLSQP failed (") + nlopt_name(r) + ")";
+      solver_error = true;
       break;
     }
     std::vector<double> xs = x;
@@ -765,13 +805,13 @@ TrajectoryResult generate(const Problem& prob, const TrajectoryRequest& request,
       note.precision(6);
       if (st.warm_valid && traj.target_time() >= T0) {
         // never longer than a valid warm start
-        res.ok = true;
+        set_ok(res);
         res.trajectory = std::move(warm_full);
         st.returned_warm = true;
         note << "note: the MPC (" << traj.target_time() << " s) did not improve the valid "
              << "jerk-limited warm start (" << T0 << " s); returning the warm start";
       } else {
-        res.ok = true;
+        set_ok(res);
         res.trajectory = std::move(traj);
         if (!st.warm_valid)
           note << "repaired the jerk-limited warm start (" << T0 << " s; " << st.warm_violation
@@ -785,12 +825,14 @@ TrajectoryResult generate(const Problem& prob, const TrajectoryRequest& request,
     }
     last_fail = std::string("SLSQP (") + nlopt_name(r) + ", " + std::to_string(P.evals) +
                 " evaluations) result violates " + c.what;
+    last_check = c;
+    solver_error = false;
     // widen the sample-point margin of what failed and solve again from here
-    if (c.quantity == "torque")
+    if (c.quantity == Quantity::torque)
       torque_margin = std::min(0.5, 2 * torque_margin + 0.01);
-    else if (c.quantity == "cartesian_speed")
+    else if (c.quantity == Quantity::cartesian_speed)
       cart_margin = std::min(0.5, 2 * cart_margin + 0.01);
-    else if (c.quantity == "height")
+    else if (c.quantity == Quantity::height)
       P.min_height += std::max(opt.height_margin, 0.005);
     else
       break;  // kinematic or braking failures: a margin does not help
@@ -798,12 +840,16 @@ TrajectoryResult generate(const Problem& prob, const TrajectoryRequest& request,
   st.evaluations = P.evals;
   st.callback_seconds = P.cb_seconds;
   if (st.warm_valid) {
-    res.ok = true;
+    set_ok(res);
     res.trajectory = std::move(warm_full);
     st.returned_warm = true;
     res.reason = "note: the MPC could not improve the valid jerk-limited warm start (" + last_fail +
                  "); returning the warm start";
   } else {
+    if (solver_error)
+      set_failure(res, TrajectoryStatus::solver_failed, -1, Quantity::none);
+    else
+      set_failure(res, last_check, true);
     res.reason = "trajectory/mpc could not repair the jerk-limited warm start (" + num(T0) +
                  " s; " + st.warm_violation + "): " + last_fail;
   }

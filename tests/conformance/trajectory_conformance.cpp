@@ -10,6 +10,9 @@
 //     the previous one ends (checked here, independently of the verifier), segments are
 //     contiguous in time from 0 to duration();
 //   * the output is deterministic (same request twice, and on a second instance: identical);
+//   * results are typed: ok == (status == ok), failing_dof is -1 or a DoF index, an ok result
+//     names no failing DoF or quantity; a target whose braking tail must leave the joint range
+//     ends with position_limits naming that DoF (generators with a braking tail);
 //   * invalid requests are rejected with an Error naming the offending DoF.
 #include <cmath>
 #include <limits>
@@ -203,6 +206,58 @@ TEST_P(TrajectoryConformance, Deterministic) {
       }
     }
   }
+}
+
+namespace {
+/// The typed-result contract every result must meet, whatever its outcome.
+void expect_typed(const TrajectoryResult& res, int dofs) {
+  EXPECT_EQ(res.ok, res.status == TrajectoryStatus::ok)
+      << "ok " << res.ok << " but status " << to_string(res.status) << ": " << res.reason;
+  EXPECT_GE(res.failing_dof, -1) << res.reason;
+  EXPECT_LT(res.failing_dof, dofs) << res.reason;
+  if (res.ok) {
+    EXPECT_EQ(res.failing_dof, -1) << "an ok result names a failing DoF";
+    EXPECT_EQ(res.quantity, Quantity::none) << "an ok result names a quantity: " << to_string(res.quantity);
+  }
+}
+}  // namespace
+
+TEST_P(TrajectoryConformance, ResultsAreTyped) {
+  const GenRuns& r = run_for(GetParam());
+  for (int k = 0; k < kRequests; ++k) {
+    SCOPED_TRACE("request " + std::to_string(k) + ": " + describe(r.req[k]));
+    expect_typed(r.res[k], r.lim.dofs());
+  }
+}
+
+// Start at rest; target at rest except DoF i, just below its upper position limit and moving
+// outward at 30 % of its velocity limit: the braking distance exceeds the room left, so no
+// trajectory with a braking tail stays within the joint range.
+TEST_P(TrajectoryConformance, BrakingBeyondTheRangeIsPositionLimits) {
+  const GenRuns& r = run_for(GetParam());
+  if (!r.caps.braking) GTEST_SKIP() << "no braking tail declared";
+  auto g = make_under_test<TrajectoryGenerator>(GetParam());
+  const int n = r.lim.dofs();
+  const int i = n > 4 ? 4 : n - 1;
+  ASSERT_TRUE(std::isfinite(r.lim.q_max[i])) << "DoF " << i << " needs a position limit";
+  TrajectoryRequest q = r.req[1];
+  q.start.qd.setZero();
+  q.start.qdd.setZero();
+  q.target.qd.setZero();
+  q.target.qdd.setZero();
+  q.target.q[i] = r.lim.q_max[i] - 0.005;
+  q.target.qd[i] = 0.3 * r.lim.qd_max[i];
+  q.braking = true;
+  SCOPED_TRACE(describe(q));
+  const double v = q.target.qd[i];
+  ASSERT_GT(v * v / (2 * r.lim.qdd_max[i]), 0.005) << "the request must leave too little room to brake";
+  const TrajectoryResult res = g->generate(q, r.lim);
+  expect_typed(res, n);
+  EXPECT_FALSE(res.ok);
+  EXPECT_EQ(res.status, TrajectoryStatus::position_limits) << to_string(res.status) << ": " << res.reason;
+  EXPECT_EQ(res.failing_dof, i) << res.reason;
+  EXPECT_EQ(res.quantity, Quantity::position) << to_string(res.quantity) << ": " << res.reason;
+  EXPECT_FALSE(res.reason.empty());
 }
 
 TEST_P(TrajectoryConformance, InvalidRequestsNameTheDof) {

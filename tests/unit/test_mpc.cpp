@@ -182,6 +182,8 @@ TEST(Mpc, NeverLongerThanAValidWarmStart) {
       mpc::Stats st;
       auto res = mpc::generate(p.prob(), r, p.lim, opt, &st);
       ASSERT_TRUE(res.ok) << str(r) << ": " << res.reason;
+      EXPECT_EQ(res.status, TrajectoryStatus::ok);
+      EXPECT_EQ(res.failing_dof, -1);
       EXPECT_TRUE(st.warm_valid);
       EXPECT_LE(res.trajectory.target_time(), o.trajectory.target_time() + 1e-12) << str(r);
       EXPECT_FALSE(res.reason.empty()) << "returning the warm start carries a note";
@@ -237,4 +239,12 @@ TEST(Mpc, ReportsWhenItCannotRepair) {
   auto res = mpc::generate(prob, r, p.lim, {});
   EXPECT_FALSE(res.ok);
   EXPECT_NE(res.reason.find("could not repair"), std::string::npos) << res.reason;
+  // typed (callers read these, not the text): the optimiser ends either at a torque violation
+  // (dynamic_limits) or at a result that breaks another limit (solver_failed), and names it
+  EXPECT_TRUE(res.status == TrajectoryStatus::dynamic_limits ||
+              res.status == TrajectoryStatus::solver_failed)
+      << to_string(res.status) << ": " << res.reason;
+  EXPECT_NE(res.quantity, Quantity::none) << res.reason;
+  EXPECT_GE(res.failing_dof, -1) << res.reason;
+  EXPECT_LT(res.failing_dof, 7) << res.reason;
 }

@@ -367,3 +367,58 @@ TEST(OtgRandom, NineDofWideLimitScales) {
   }
   EXPECT_EQ(failures, 0);
 }
+
+// Typed results of generate_jerk_limited: each failure names its status, DoF and quantity (the
+// reason text is for people; these fields are what callers decide on).
+TEST(OtgTrajectory, FailuresAreTyped) {
+  const int n = 3;
+  KinematicLimits kl;
+  kl.q_min = Eigen::VectorXd::Constant(n, -2.0);
+  kl.q_max = Eigen::VectorXd::Constant(n, 2.0);
+  kl.qd_max = Eigen::VectorXd::Constant(n, 1.0);
+  kl.qdd_max = Eigen::VectorXd::Constant(n, 2.0);
+  kl.qddd_max = Eigen::VectorXd::Constant(n, 20.0);
+  TrajectoryRequest base;
+  base.start = JointState::zeros(n);
+  base.target = JointState::zeros(n);
+  base.target.q << 0.5, -0.3, 0.2;
+  {
+    const TrajectoryResult r = generate_jerk_limited(base, kl);
+    ASSERT_TRUE(r.ok) << r.reason;
+    EXPECT_EQ(r.status, TrajectoryStatus::ok);
+    EXPECT_EQ(r.failing_dof, -1);
+    EXPECT_EQ(r.quantity, Quantity::none);
+  }
+  {  // start velocity beyond the scaled velocity limit
+    TrajectoryRequest q = base;
+    q.start.qd[1] = 0.8;
+    GenerateOptions opt;
+    opt.velocity_scale = 0.5;
+    const TrajectoryResult r = generate_jerk_limited(q, kl, opt);
+    EXPECT_FALSE(r.ok);
+    EXPECT_EQ(r.status, TrajectoryStatus::no_profile) << r.reason;
+    EXPECT_EQ(r.failing_dof, 1);
+    EXPECT_EQ(r.quantity, Quantity::velocity);
+  }
+  {  // at the velocity limit and still accelerating: the velocity limit cannot be kept
+    TrajectoryRequest q = base;
+    q.start.qd[2] = 1.0;
+    q.start.qdd[2] = 2.0;
+    const TrajectoryResult r = generate_jerk_limited(q, kl);
+    EXPECT_FALSE(r.ok);
+    EXPECT_EQ(r.status, TrajectoryStatus::no_profile) << r.reason;
+    EXPECT_EQ(r.failing_dof, 2);
+    EXPECT_EQ(r.quantity, Quantity::velocity);
+  }
+  {  // braking tail beyond the upper position limit of DoF 0
+    TrajectoryRequest q = base;
+    q.target.q[0] = 1.99;
+    q.target.qd[0] = 0.9;
+    const TrajectoryResult r = generate_jerk_limited(q, kl);
+    EXPECT_FALSE(r.ok);
+    EXPECT_EQ(r.status, TrajectoryStatus::position_limits) << r.reason;
+    EXPECT_EQ(r.failing_dof, 0);
+    EXPECT_EQ(r.quantity, Quantity::position);
+    EXPECT_NE(r.reason.find("braking tail"), std::string::npos) << r.reason;
+  }
+}

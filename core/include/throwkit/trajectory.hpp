@@ -7,6 +7,7 @@
 // TrajectoryGenerator: from the current joint state to a target state within limits.
 #include <Eigen/Core>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "throwkit/plugin.hpp"
@@ -79,21 +80,27 @@ struct TrajectoryRequest {
   bool braking = true;  ///< append a tail that brings every DoF to rest within limits
 };
 
-/// How a trajectory generation ended.
+/// How a trajectory generation ended. Generators set exactly one value; code decides on it (and on
+/// TrajectoryResult::failing_dof / quantity), never on the reason text.
 enum class TrajectoryStatus {
   ok,
-  no_profile,        ///< no motion within the kinematic limits reaches the target (failing DoF set)
+  no_profile,        ///< no motion within the kinematic (velocity, acceleration, jerk) limits
+                     ///< reaches the target, the DoFs cannot be synchronised, or no braking tail
+                     ///< exists (failing DoF set when one DoF is to blame)
   position_limits,   ///< the motion (or its braking tail) leaves a joint range (failing DoF set)
   dynamic_limits,    ///< torque, Cartesian speed or height cannot be kept (quantity set)
-  solver_failed,     ///< the optimiser did not converge to a valid trajectory
+  solver_failed,     ///< the optimiser failed, or its result breaks a kinematic limit (quantity set
+                     ///< when it does)
 };
+/// Stable lower-case name of a status ("ok", "no_profile", ...).
+std::string_view to_string(TrajectoryStatus s);
 
 struct TrajectoryResult {
   TrajectoryStatus status = TrajectoryStatus::no_profile;
-  int failing_dof = -1;                 ///< 0-based DoF the failure is about, -1 if none
-  Quantity quantity = Quantity::none;   ///< the limit that failed, when known
-  bool ok = false;
-  std::string reason;  ///< why not, naming the DoF and time when there is one
+  int failing_dof = -1;                 ///< 0-based DoF the failure is about, -1 if none (or ok)
+  Quantity quantity = Quantity::none;   ///< the limit that failed, when known (none if ok)
+  bool ok = false;     ///< status == TrajectoryStatus::ok
+  std::string reason;  ///< why not, naming the DoF and time when there is one; for people only
   Trajectory trajectory;
   double compute_seconds = 0;
 };
