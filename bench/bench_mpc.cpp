@@ -24,9 +24,9 @@
 #include <string>
 #include <vector>
 
-#include "mpc.hpp"
-#include "otg_trajectory.hpp"
-#include "panda_throw_states.hpp"
+#include "throwkit_mpc/mpc.hpp"
+#include "throwkit_otg/otg_trajectory.hpp"
+#include "throwkit_mpc/throw_state_sampler.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/object_model.hpp"
 #include "throwkit/progress.hpp"

@@ -12,7 +12,7 @@
 #include <random>
 #include <vector>
 
-#include "otg.hpp"
+#include "throwkit_otg/otg.hpp"
 
 using namespace throwkit::otg;
 

@@ -1,2 +1,3 @@
-# test_mpc links the MPC solver (and the OTG) directly; the plugin folder gives the sampler header.
+# test_mpc links the MPC solver (and through it the OTG) directly; throwkit_mpc/throw_state_sampler.hpp
+# gives the seeded requests.
 target_link_libraries(${TEST_TARGET} PRIVATE throwkit_mpc)

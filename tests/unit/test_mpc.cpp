@@ -1,17 +1,17 @@
-// trajectory/mpc (plugins/trajectory_mpc/mpc.hpp). Every returned trajectory is checked
+// trajectory/mpc (throwkit_mpc/mpc.hpp). Every returned trajectory is checked
 // independently of the solver: by throwkit::verify (kinematics at the analytic extrema, torque
 // and Cartesian speed densely), by our own dense torque sweep with inverse_dynamics every 0.5 ms
 // and at every segment end, by the endpoint state, and by the height sweep. Requests are seeded
-// random high-speed Panda throws (panda_throw_states.hpp); the cases where the jerk-limited
+// random high-speed Panda throws (throwkit_mpc/throw_state_sampler.hpp); the cases where the jerk-limited
 // trajectory violates a torque limit are found by searching that seeded stream.
 #include <gtest/gtest.h>
 
 #include <random>
 #include <sstream>
 
-#include "mpc.hpp"
-#include "otg_trajectory.hpp"
-#include "panda_throw_states.hpp"
+#include "throwkit_mpc/mpc.hpp"
+#include "throwkit_otg/otg_trajectory.hpp"
+#include "throwkit_mpc/throw_state_sampler.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/object_model.hpp"
 #include "throwkit/verifier.hpp"

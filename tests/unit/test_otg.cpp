@@ -1,4 +1,4 @@
-// Tests of the jerk-limited OTG (plugins/trajectory_jerk_limited/otg.hpp).
+// Tests of the jerk-limited OTG (throwkit_otg/otg.hpp, throwkit_otg/otg_trajectory.hpp).
 //
 // Random soak: the default run checks 2e4 seeded 7-DoF inputs; the full 1e6 run is
 //   THROWKIT_OTG_COUNT=1000000 build/tests/test_otg --gtest_filter='OtgRandom.*'
@@ -10,8 +10,8 @@
 #include <cstdlib>
 #include <random>
 
-#include "otg.hpp"
-#include "otg_trajectory.hpp"
+#include "throwkit_otg/otg.hpp"
+#include "throwkit_otg/otg_trajectory.hpp"
 #include "throwkit/verifier.hpp"
 
 using namespace throwkit;

@@ -23,7 +23,7 @@
 #include <throwkit/robot_model.hpp>
 #include <throwkit/trajectory.hpp>
 
-#include "mpc.hpp"
+#include "throwkit_mpc/mpc.hpp"
 
 namespace throwkit {
 

@@ -9,7 +9,7 @@
 #include <throwkit/register_plugin.hpp>
 #include <throwkit/trajectory.hpp>
 
-#include "otg_trajectory.hpp"
+#include "throwkit_otg/otg_trajectory.hpp"
 
 namespace throwkit {
 

@@ -2,7 +2,7 @@
 // Bridge between the allocation-free OTG (otg.hpp) and throwkit::Trajectory: the jerk-limited
 // generation with braking tail and position-limit check, callable without the plugin registry
 // (the MPC generator warm-starts from it).
-#include "otg.hpp"
+#include "throwkit_otg/otg.hpp"
 #include "throwkit/trajectory.hpp"
 
 namespace throwkit::otg {

@@ -1,5 +1,5 @@
 // Time-optimal jerk-limited OTG; see otg.hpp for the method.
-#include "otg.hpp"
+#include "throwkit_otg/otg.hpp"
 
 #include <algorithm>
 #include <cmath>

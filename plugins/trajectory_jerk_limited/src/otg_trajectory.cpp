@@ -1,4 +1,4 @@
-#include "otg_trajectory.hpp"
+#include "throwkit_otg/otg_trajectory.hpp"
 
 #include <chrono>
 #include <cmath>

@@ -1,5 +1,5 @@
 // Direct-transcription minimum-time trajectory with NLopt SLSQP (see mpc.hpp).
-#include "mpc.hpp"
+#include "throwkit_mpc/mpc.hpp"
 
 #include <nlopt.h>
 
@@ -10,8 +10,8 @@
 #include <sstream>
 #include <vector>
 
-#include "otg.hpp"
-#include "otg_trajectory.hpp"
+#include "throwkit_otg/otg.hpp"
+#include "throwkit_otg/otg_trajectory.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/verifier.hpp"
 
