@@ -21,6 +21,7 @@
 #include <set>
 #include <sstream>
 
+#include "throwkit/dof.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/yaml_reader.hpp"
 
@@ -283,6 +284,11 @@ RobotModel load_robot_model(const std::string& urdf_file, const std::string& lim
   if (n == 0)
     throw Error(urdf_file + ": no revolute joint between the root '" + model.base_link +
                 "' and the tool link '" + model.tool_link + "'");
+  if (n > kMaxDofs)
+    throw Error(urdf_file + ": " + std::to_string(n) + " revolute joints between the root '" +
+                model.base_link + "' and the tool link '" + model.tool_link +
+                "'; throwkit plans for at most " + std::to_string(kMaxDofs) +
+                " DoFs (kMaxDofs in throwkit/dof.hpp; choose a tool link closer to the root)");
 
   // Merged inertias.
   for (int i = 0; i < n; ++i) {
@@ -391,6 +397,10 @@ RobotModel load_robot_model(const std::string& urdf_file, const std::string& lim
   } else {
     y.ignore("mobile_base");
   }
+  if (model.total_dof() > kMaxDofs)
+    throw Error(urdf_file + " / " + limits_file + ": " + std::to_string(model.total_dof()) +
+                " DoFs (" + std::to_string(n) + " arm joints + 2 mobile-base axes); throwkit plans for at most " +
+                std::to_string(kMaxDofs) + " (kMaxDofs in throwkit/dof.hpp)");
   y.finish();
   return model;
 }

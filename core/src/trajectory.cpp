@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "throwkit/dof.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/robot_model.hpp"
 
@@ -64,8 +65,11 @@ void Trajectory::sample(double t, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eige
 
 void Trajectory::sample(double t, Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd,
                         Eigen::Ref<Eigen::VectorXd> qdd) const {
-  // Fixed-size scratch for the jerk so that sampling stays allocation-free for up to 32 DoFs.
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 32, 1> j(dofs());
+  // Fixed-size scratch for the jerk so that sampling stays allocation-free.
+  if (dofs() > kMaxDofs)
+    throw Error("Trajectory::sample: " + std::to_string(dofs()) + " DoFs, more than kMaxDofs = " +
+                std::to_string(kMaxDofs) + " (throwkit/dof.hpp)");
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDofs, 1> j(dofs());
   sample(t, q, qd, qdd, j);
 }
 

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "robot_test_util.hpp"
+#include "throwkit/dof.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/robot_model.hpp"
 
@@ -422,4 +423,49 @@ TEST(RobotModelErrors, BadLimitsYaml) {
                                 "  max_acceleration: [4, 4]\n  max_jerk: [1000, 1000]\n"
                                 "  footprint: [0.7, 0.5]\n  wheels: 4\n");
   expect_error(panda_urdf(), f, {f, "mobile_base.wheels", "unknown key"});
+}
+
+// The DoF cap (kMaxDofs, throwkit/dof.hpp): a chain with more arm joints, or arm joints plus the
+// two mobile-base axes above it, is refused with the file and the count named; at the cap it loads.
+TEST(RobotModelErrors, MoreThanMaxDofs) {
+  TempDir t;
+  auto chain = [&](int joints, bool base) {
+    std::string urdf = "<robot name='chain'>\n  <link name='l0'/>\n";
+    std::string ones;
+    for (int k = 1; k <= joints; ++k) {
+      const std::string K = std::to_string(k);
+      urdf += "  <joint name='j" + K + "' type='revolute'><parent link='l" + std::to_string(k - 1) +
+              "'/><child link='l" + K +
+              "'/><origin xyz='0 0 0.1'/><axis xyz='0 0 1'/><limit lower='-1' upper='1' velocity='1' "
+              "effort='10'/></joint>\n  <link name='l" + K +
+              "'><inertial><mass value='1'/><inertia ixx='0.01' ixy='0' ixz='0' iyy='0.01' iyz='0' "
+              "izz='0.01'/></inertial></link>\n";
+      ones += (k > 1 ? ", " : "") + std::string("1.0");
+    }
+    urdf += "</robot>\n";
+    std::string yaml = "tool_link: l" + std::to_string(joints) + "\nacceleration: [" + ones +
+                       "]\njerk: [" + ones + "]\n";
+    if (base)
+      yaml += "mobile_base:\n  arm_base_height: 0.5\n  max_velocity: [1, 1]\n  max_acceleration: [1, 1]\n"
+              "  max_jerk: [10, 10]\n  footprint: [0.5, 0.5]\n";
+    const std::string name = "chain" + std::to_string(joints) + (base ? "b" : "");
+    return std::make_pair(t.write(name + ".urdf", urdf), t.write(name + ".limits.yaml", yaml));
+  };
+  const std::string cap = std::to_string(kMaxDofs), over = std::to_string(kMaxDofs + 1);
+  {
+    auto [u, l] = chain(kMaxDofs + 1, false);
+    expect_error(u, l, {u, over + " revolute joints", cap});
+  }
+  {
+    auto [u, l] = chain(kMaxDofs - 1, true);
+    expect_error(u, l, {u, l, over + " DoFs", "mobile-base", cap});
+  }
+  {
+    auto [u, l] = chain(kMaxDofs, false);
+    EXPECT_EQ(load_robot_model(u, l).total_dof(), kMaxDofs);
+  }
+  {
+    auto [u, l] = chain(kMaxDofs - 2, true);
+    EXPECT_EQ(load_robot_model(u, l).total_dof(), kMaxDofs);
+  }
 }

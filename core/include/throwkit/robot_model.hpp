@@ -8,6 +8,11 @@
 // Mobile base: the planar base adds two prismatic DoFs (x, y) *after* the arm joints in every
 // joint vector that includes them (q = [q_arm(7), x, y]); the arm kinematics functions take the
 // arm part only, and base motion is a pure translation of the arm base.
+//
+// Thread-safety: a RobotModel is immutable once loaded and may be shared by any number of
+// threads; the free functions are safe to call concurrently with one RobotWorkspace per thread
+// (a workspace is written by every call that takes it). load_robot_model is reentrant. At most
+// kMaxDofs (throwkit/dof.hpp) DoFs in total, arm joints plus base axes.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <string>
@@ -84,7 +89,7 @@ struct RobotModel {
   int total_dof() const { return dof() + (base.present ? 2 : 0); }
 };
 
-/// Per-thread buffers. Construct once per model and reuse.
+/// Buffers of the free functions for one model: one per thread, constructed once and reused.
 struct RobotWorkspace {
   explicit RobotWorkspace(const RobotModel& model);
   std::vector<Eigen::Isometry3d> body_pose;  ///< world pose of every body frame after FK
@@ -95,7 +100,8 @@ struct RobotWorkspace {
 };
 
 /// Loads a URDF and a limits YAML. `tool_link` defaults to the limits YAML's `tool_link`.
-/// Throws throwkit::Error naming the file and element on malformed input.
+/// Throws throwkit::Error naming the file and element on malformed input, and naming the file
+/// and the count for a robot with more than kMaxDofs DoFs (arm joints + 2 for a mobile base).
 RobotModel load_robot_model(const std::string& urdf_file, const std::string& limits_file,
                             const std::string& tool_link = "");
 

@@ -24,6 +24,8 @@ struct JerkSegment {
   double p0 = 0, v0 = 0, a0 = 0, j = 0;
 };
 
+/// Thread-safety: a Trajectory is not changed by its const methods; they are safe to call
+/// concurrently.
 class Trajectory {
  public:
   Trajectory() = default;
@@ -113,6 +115,8 @@ struct TrajectoryCapabilities {
   bool braking = false;           ///< can append a braking tail
 };
 
+/// Thread-safety: configure() once, then generate() (const) is safe to call concurrently on one
+/// instance; implementations keep no per-call state in the instance.
 class TrajectoryGenerator : public Plugin {
  public:
   virtual TrajectoryCapabilities capabilities() const = 0;

@@ -62,7 +62,7 @@ TrajectoryResult generate_jerk_limited(const TrajectoryRequest& request,
       }
     }
   }
-  thread_local Otg otg;
+  Otg otg;  // fixed arrays only, nothing cleared on construction: no allocation, no memset
   const Otg::Output& o = otg.calculate(n, s, g, l);
   if (o.status != Otg::Status::Ok) {
     const int i = o.failing_dof;

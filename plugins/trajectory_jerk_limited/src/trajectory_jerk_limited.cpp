@@ -6,6 +6,8 @@
 //   acceleration_scale: 1.0  # fraction of the acceleration limit, (0, 1]
 //   jerk_scale: 1.0          # fraction of the jerk limit, (0, 1]
 //   braking: true            # append the braking tail when the request asks for it
+//
+// Thread-safety: after configure(), generate() is safe to call concurrently (options only read).
 #include <throwkit/register_plugin.hpp>
 #include <throwkit/trajectory.hpp>
 

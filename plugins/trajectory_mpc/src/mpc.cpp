@@ -478,7 +478,10 @@ std::string check_height(const Trajectory& traj, const RobotModel& robot, double
 bool braking_tail(const JointState& from, const KinematicLimits& limits, double scale,
                   Trajectory& tail) {
   const int n = limits.dofs();
-  otg::Profile b[otg::kMaxDofs];
+  if (n > kMaxDofs)
+    throw Error("trajectory/mpc braking tail: " + std::to_string(n) + " DoFs, at most " +
+                std::to_string(kMaxDofs) + " (kMaxDofs, throwkit/dof.hpp)");
+  otg::Profile b[kMaxDofs];
   double tb = 0;
   for (int i = 0; i < n; ++i) {
     const otg::Limits l{limits.qd_max[i], limits.qdd_max[i] * scale, limits.qddd_max[i] * scale};

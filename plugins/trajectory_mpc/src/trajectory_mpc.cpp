@@ -17,6 +17,8 @@
 //   retries: 2                # re-solves with wider margins after a dense-check violation
 //   braking: true             # append the braking tail when the request asks for it
 //   always_optimize: false    # also optimise when the warm start already passes every check
+//
+// Thread-safety: after configure(), generate() is safe to call concurrently (see mpc.hpp).
 #include <throwkit/register_plugin.hpp>
 #include <throwkit/error.hpp>
 #include <throwkit/object_model.hpp>

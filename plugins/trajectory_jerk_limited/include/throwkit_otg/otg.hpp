@@ -36,15 +36,22 @@
 // (k's next extremal duration). A safety net bisects on the step-2 feasibility test if an
 // extremal duration was missed (counted in Output::searches; expected 0).
 //
-// Everything here is allocation-free: profiles are fixed-size arrays.
+// Everything here is allocation-free: profiles are fixed-size arrays, DoF counts are bounded by
+// throwkit::kMaxDofs (throwkit/dof.hpp). The array entries past a profile's `n` (or a result's
+// `n_extremal`, an output's `dofs`) are unspecified and never read: constructing an Otg, a
+// MinTimeResult or a Profile does not clear them, so a stack-local Otg costs no memset.
+//
+// Thread-safety: the free functions are pure (safe to call concurrently); an Otg instance holds
+// its output, so concurrent calculate() calls need one instance per thread.
 #include <array>
 #include <cstddef>
 
+#include "throwkit/dof.hpp"
+
 namespace throwkit::otg {
 
-inline constexpr int kMaxSegments = 16;
-inline constexpr int kMaxDofs = 16;
-inline constexpr int kMaxExtremal = 16;
+inline constexpr int kMaxSegments = 16;  ///< constant-jerk segments per profile
+inline constexpr int kMaxExtremal = 16;  ///< extremal (minimum-time family) profiles kept per DoF
 
 struct State {
   double p = 0, v = 0, a = 0;
@@ -58,7 +65,7 @@ struct Limits {
 struct Profile {
   State start;
   int n = 0;
-  std::array<double, kMaxSegments> jerk{}, dt{};
+  std::array<double, kMaxSegments> jerk, dt;  ///< first n entries used (jerk, duration in s)
   double duration() const {
     double s = 0;
     for (int i = 0; i < n; ++i) s += dt[i];
@@ -94,8 +101,8 @@ struct MinTimeResult {
   bool ok = false;
   Profile best;  ///< the time-optimal profile
   int n_extremal = 0;
-  std::array<double, kMaxExtremal> durations{};  ///< sorted durations of all valid extremal profiles
-  std::array<Profile, kMaxExtremal> profiles{};  ///< the matching profiles
+  std::array<double, kMaxExtremal> durations;  ///< sorted durations of all valid extremal profiles
+  std::array<Profile, kMaxExtremal> profiles;  ///< the matching profiles (first n_extremal used)
   bool searched = false;  ///< no root found; the minimum time came from the bisection safety net
   double t_min() const { return best.duration(); }
 };
@@ -116,7 +123,8 @@ bool fixed_time(const State& s, const State& g, const Limits& lim, double T, con
 /// Time-optimal braking to rest (v = 0, a = 0) from s; position free.
 void brake(const State& s, const Limits& lim, Profile& out);
 
-/// N-DoF synchronised generator; holds every buffer (construct once, reuse).
+/// N-DoF synchronised generator; holds every buffer (about 85 kB; cheap to construct, also on
+/// the stack). One instance per thread: calculate() writes the instance's output.
 class Otg {
  public:
   enum class Status {
@@ -130,8 +138,8 @@ class Otg {
     int failing_dof = -1;  ///< 0-based, -1 when Ok
     double duration = 0;
     int dofs = 0;
-    std::array<Profile, kMaxDofs> profiles{};
-    std::array<double, kMaxDofs> t_min{};  ///< each DoF's own minimum time
+    std::array<Profile, kMaxDofs> profiles;  ///< first `dofs` entries used
+    std::array<double, kMaxDofs> t_min;      ///< each DoF's own minimum time
     int searches = 0;  ///< safety-net bisections used (missed extremal durations; expected 0)
   };
 
@@ -142,7 +150,7 @@ class Otg {
 
  private:
   Output out_;
-  std::array<MinTimeResult, kMaxDofs> mt_{};
+  std::array<MinTimeResult, kMaxDofs> mt_;
 };
 
 }  // namespace throwkit::otg

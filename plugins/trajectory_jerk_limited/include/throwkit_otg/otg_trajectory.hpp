@@ -2,6 +2,9 @@
 // Bridge between the allocation-free OTG (otg.hpp) and throwkit::Trajectory: the jerk-limited
 // generation with braking tail and position-limit check, callable without the plugin registry
 // (the MPC generator warm-starts from it).
+//
+// Thread-safety: every function here is safe to call concurrently (no shared state; the OTG's
+// buffers live on the caller's stack for the duration of one call).
 #include "throwkit_otg/otg.hpp"
 #include "throwkit/trajectory.hpp"
 

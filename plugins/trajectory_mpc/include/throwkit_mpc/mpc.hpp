@@ -27,6 +27,10 @@
 // Braking tail (both for the warm start and the MPC result): the jerk-limited generator's
 // per-DoF time-optimal braking (otg::brake), with the acceleration and jerk limits scaled down
 // step by step until the tail also respects torque, height and Cartesian speed.
+//
+// Thread-safety: every function here is safe to call concurrently; all scratch (the transcribed
+// problem, the NLopt instance, robot workspaces) is built per call. The Problem's robot model is
+// only read.
 #include <string>
 
 #include "throwkit/robot_model.hpp"

@@ -5,6 +5,7 @@
 // needed so that the tool speed stays below `cart_fraction` of the Cartesian limit. Targets
 // whose static torque (gravity + Coriolis at q_dd = 0) exceeds 90 % of a limit, or whose tool or
 // body origins are below min_height + 2 cm, are redrawn (no generator can reach those).
+// Thread-safety: draw() is const and builds its own workspace; concurrent calls need one rng each.
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
