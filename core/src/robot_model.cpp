@@ -15,7 +15,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -74,19 +73,8 @@ std::string default_limits_file(const std::string& urdf_file) {
   return (p.parent_path() / (p.stem().string() + ".limits.yaml")).string();
 }
 
-}  // namespace
-
-RobotWorkspace::RobotWorkspace(const RobotModel& model) {
-  const size_t nb = static_cast<size_t>(model.dof());
-  body_pose.assign(nb, Eigen::Isometry3d::Identity());
-  w.assign(nb, Eigen::Vector3d::Zero());
-  wd = a = f = n = z = p = w;
-  R.assign(nb, Eigen::Matrix3d::Identity());
-}
-
-RobotModel load_robot_model(const std::string& urdf_file, const std::string& limits_file_in,
-                            const std::string& tool_link_in) {
-  // ---------------------------------------------------------------- URDF
+/// Reads and parses a URDF file; throws naming the file when it is missing or malformed.
+urdf::ModelInterfaceSharedPtr read_urdf(const std::string& urdf_file) {
   if (!fs::exists(urdf_file))
     throw Error(urdf_file + ": URDF file not found (give the path to a .urdf file)");
   std::string xml;
@@ -107,7 +95,12 @@ RobotModel load_robot_model(const std::string& urdf_file, const std::string& lim
     throw Error(urdf_file +
                 ": malformed URDF (urdfdom could not parse it; its messages above give the "
                 "element; the file must be well-formed XML with one <robot> tree)");
+  return urdf;
+}
 
+/// The limits YAML to read: `limits_file_in`, or <urdf stem>.limits.yaml next to the URDF when
+/// empty. Throws if the file does not exist.
+std::string resolve_limits_file(const std::string& urdf_file, const std::string& limits_file_in) {
   const std::string limits_file =
       limits_file_in.empty() ? default_limits_file(urdf_file) : limits_file_in;
   if (!fs::exists(limits_file))
@@ -115,204 +108,206 @@ RobotModel load_robot_model(const std::string& urdf_file, const std::string& lim
                 (limits_file_in.empty() ? " (default: <urdf stem>.limits.yaml next to " + urdf_file +
                                               "; pass the limits file explicitly)"
                                         : std::string()));
-  YamlReader y = YamlReader::load_file(limits_file);
+  return limits_file;
+}
 
-  RobotModel model;
-  model.name = urdf->getName();
-  model.urdf_file = fs::absolute(urdf_file).lexically_normal().string();
-  model.limits_file = y.file();
-  model.base_link = urdf->getRoot()->name;
+/// Where a URDF link sits in the chain: the moving body it is merged into and its frame there.
+struct LinkInfo {
+  int owner = -1;                                       // body index, -1: the fixed base
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // owner body frame -> link frame
+};
 
-  const std::string yaml_tool = y.get_string("tool_link", "");
-  model.tool_link = tool_link_in.empty() ? yaml_tool : tool_link_in;
-  if (model.tool_link.empty())
-    y.fail("tool_link", "missing: name the URDF link of the release (tool) frame");
-  const std::string flange_link = y.get_string("flange_link", "");
+/// Depth-first walk of the URDF tree from the root: every revolute/continuous joint on the path
+/// root -> tool becomes a Body of `model`; fixed links and prismatic joints off the chain are
+/// merged into their moving ancestor (inertia parts, collision primitives, link frames).
+/// Throws naming the URDF file and the link or joint on unsupported or malformed elements.
+class ChainWalk {
+ public:
+  ChainWalk(const std::string& urdf_file, const urdf::ModelInterface& urdf,
+            std::set<std::string> chain, RobotModel& model)
+      : urdf_file_(urdf_file), urdf_(urdf), chain_(std::move(chain)), model_(model) {}
 
-  auto tool = urdf->getLink(model.tool_link);
-  if (!tool)
-    throw Error(urdf_file + ": tool link '" + model.tool_link +
-                "' is not a link of this URDF (set tool_link in " + limits_file +
-                " or --tool to an existing link)");
+  void visit(const urdf::LinkConstSharedPtr& link, const LinkInfo& li) {
+    info[link->name] = li;
+    if (link->inertial) add_inertial(*link, li);
+    for (const auto& col : link->collision_array)
+      if (col && col->geometry) add_collision(*link, *col, li);
+    for (const auto& j : link->child_joints) {
+      auto child = urdf_.getLink(j->child_link_name);
+      if (!child) throw Error(urdf_file_ + ": joint '" + j->name + "' has no child link");
+      const LinkInfo ci = child_info(*j, *child, li);
+      visit(child, ci);
+    }
+  }
 
-  // Joints on the path root -> tool.
-  std::set<std::string> chain;
-  for (auto l = tool; l && l->parent_joint; l = l->getParent()) chain.insert(l->parent_joint->name);
+  std::map<std::string, LinkInfo> info;         ///< every link visited
+  std::vector<std::vector<MassPart>> parts{1};  ///< parts[owner + 1]
+  std::vector<double> urdf_lower, urdf_upper, urdf_vel, urdf_effort;  ///< per body (NaN/0: none)
 
-  // ---------------------------------------------------------------- walk the tree
-  struct LinkInfo {
-    int owner = -1;
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // owner body frame -> link frame
-  };
-  std::map<std::string, LinkInfo> info;
-  std::vector<std::vector<MassPart>> parts(1);  // parts[owner + 1]
-  std::vector<double> urdf_lower, urdf_upper, urdf_vel, urdf_effort;
-  std::vector<bool> continuous;
+ private:
+  void add_inertial(const urdf::Link& link, const LinkInfo& li) {
+    const auto& in = *link.inertial;
+    const std::string w = urdf_file_ + ": link '" + link.name + "' <inertial>";
+    if (!std::isfinite(in.mass) || in.mass < 0)
+      throw Error(w + ": mass " + fmt(in.mass) + " must be finite and >= 0");
+    Eigen::Matrix3d I;
+    I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    if (!I.allFinite()) throw Error(w + ": inertia values must be finite");
+    const Eigen::Isometry3d Ti = li.T * to_iso(in.origin);
+    MassPart mp;
+    mp.m = in.mass;
+    mp.c = Ti.translation();
+    mp.I = Ti.linear() * I * Ti.linear().transpose();
+    parts[static_cast<size_t>(li.owner + 1)].push_back(mp);
+  }
 
-  std::function<void(const urdf::LinkConstSharedPtr&, const LinkInfo&)> visit =
-      [&](const urdf::LinkConstSharedPtr& link, const LinkInfo& li) {
-        info[link->name] = li;
-        // inertia
-        if (link->inertial) {
-          const auto& in = *link->inertial;
-          const std::string w = urdf_file + ": link '" + link->name + "' <inertial>";
-          if (!std::isfinite(in.mass) || in.mass < 0)
-            throw Error(w + ": mass " + fmt(in.mass) + " must be finite and >= 0");
-          Eigen::Matrix3d I;
-          I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-          if (!I.allFinite()) throw Error(w + ": inertia values must be finite");
-          const Eigen::Isometry3d Ti = li.T * to_iso(in.origin);
-          MassPart mp;
-          mp.m = in.mass;
-          mp.c = Ti.translation();
-          mp.I = Ti.linear() * I * Ti.linear().transpose();
-          parts[static_cast<size_t>(li.owner + 1)].push_back(mp);
-        }
-        // collision primitives
-        for (const auto& col : link->collision_array) {
-          if (!col || !col->geometry) continue;
-          CollisionPrimitive cp;
-          cp.link = link->name;
-          cp.body = li.owner;
-          cp.origin = li.T * to_iso(col->origin);
-          const std::string w = urdf_file + ": link '" + link->name + "' <collision>";
-          switch (col->geometry->type) {
-            case urdf::Geometry::SPHERE: {
-              cp.type = CollisionPrimitive::Type::Sphere;
-              cp.radius = static_cast<const urdf::Sphere&>(*col->geometry).radius;
-              if (!(cp.radius > 0) || !std::isfinite(cp.radius))
-                throw Error(w + ": sphere radius must be > 0");
-              break;
-            }
-            case urdf::Geometry::BOX: {
-              cp.type = CollisionPrimitive::Type::Box;
-              const auto& d = static_cast<const urdf::Box&>(*col->geometry).dim;
-              cp.box = Eigen::Vector3d(d.x, d.y, d.z);
-              if (!(cp.box.minCoeff() > 0) || !cp.box.allFinite())
-                throw Error(w + ": box size must be three positive numbers");
-              break;
-            }
-            case urdf::Geometry::CYLINDER: {
-              cp.type = CollisionPrimitive::Type::Cylinder;
-              const auto& c = static_cast<const urdf::Cylinder&>(*col->geometry);
-              cp.radius = c.radius;
-              cp.length = c.length;
-              if (!(cp.radius > 0 && cp.length > 0) || !std::isfinite(cp.radius + cp.length))
-                throw Error(w + ": cylinder radius and length must be > 0");
-              break;
-            }
-            default:
-              throw Error(w + ": mesh collision geometry is not supported; describe the link "
-                              "with <sphere>, <box> or <cylinder> primitives");
-          }
-          model.collisions.push_back(cp);
-        }
-        // children
-        for (const auto& j : link->child_joints) {
-          auto child = urdf->getLink(j->child_link_name);
-          if (!child) throw Error(urdf_file + ": joint '" + j->name + "' has no child link");
-          const std::string w = urdf_file + ": joint '" + j->name + "'";
-          const Eigen::Isometry3d origin = to_iso(j->parent_to_joint_origin_transform);
-          const bool on_chain = chain.count(j->name) > 0;
-          LinkInfo ci;
-          switch (j->type) {
-            case urdf::Joint::FIXED:
-              ci.owner = li.owner;
-              ci.T = li.T * origin;
-              break;
-            case urdf::Joint::REVOLUTE:
-            case urdf::Joint::CONTINUOUS: {
-              if (!on_chain)
-                throw Error(w + ": a revolute joint off the chain " + model.base_link + " -> " +
-                            model.tool_link +
-                            " is not supported (only fixed and prismatic joints may branch "
-                            "off; choose a tool link past this joint)");
-              Body b;
-              b.link = child->name;
-              b.joint = j->name;
-              b.parent_to_joint = li.T * origin;
-              const Eigen::Vector3d ax(j->axis.x, j->axis.y, j->axis.z);
-              if (!(ax.norm() > 1e-12) || !ax.allFinite())
-                throw Error(w + ": <axis> must be a non-zero vector");
-              b.axis = ax.normalized();
-              model.bodies.push_back(b);
-              model.joint_names.push_back(j->name);
-              parts.emplace_back();
-              const bool cont = j->type == urdf::Joint::CONTINUOUS;
-              continuous.push_back(cont);
-              double lo = std::numeric_limits<double>::quiet_NaN(), hi = lo, vel = 0, eff = 0;
-              if (j->limits) {
-                if (!cont) {
-                  lo = j->limits->lower;
-                  hi = j->limits->upper;
-                }
-                vel = j->limits->velocity;
-                eff = j->limits->effort;
-              }
-              urdf_lower.push_back(lo);
-              urdf_upper.push_back(hi);
-              urdf_vel.push_back(vel);
-              urdf_effort.push_back(eff);
-              ci.owner = static_cast<int>(model.bodies.size()) - 1;
-              ci.T = Eigen::Isometry3d::Identity();
-              break;
-            }
-            case urdf::Joint::PRISMATIC: {
-              if (on_chain)
-                throw Error(w + ": a prismatic joint on the chain " + model.base_link + " -> " +
-                            model.tool_link +
-                            " is not supported (throwkit chains are revolute; prismatic joints "
-                            "off the chain, e.g. fingers, are held at their lower limit)");
-              const double lower = j->limits ? j->limits->lower : 0.0;
-              if (!std::isfinite(lower)) throw Error(w + ": <limit lower> must be finite");
-              Eigen::Vector3d ax(j->axis.x, j->axis.y, j->axis.z);
-              if (ax.norm() > 0) ax.normalize();
-              ci.owner = li.owner;
-              ci.T = li.T * origin * Eigen::Translation3d(lower * ax);
-              break;
-            }
-            default:
-              throw Error(w + ": joint type not supported (use revolute, continuous, fixed, or "
-                              "prismatic off the chain)");
-          }
-          visit(child, ci);
-        }
-      };
-  visit(urdf->getRoot(), LinkInfo{});
+  void add_collision(const urdf::Link& link, const urdf::Collision& col, const LinkInfo& li) {
+    CollisionPrimitive cp;
+    cp.link = link.name;
+    cp.body = li.owner;
+    cp.origin = li.T * to_iso(col.origin);
+    const std::string w = urdf_file_ + ": link '" + link.name + "' <collision>";
+    switch (col.geometry->type) {
+      case urdf::Geometry::SPHERE: {
+        cp.type = CollisionPrimitive::Type::Sphere;
+        cp.radius = static_cast<const urdf::Sphere&>(*col.geometry).radius;
+        if (!(cp.radius > 0) || !std::isfinite(cp.radius))
+          throw Error(w + ": sphere radius must be > 0");
+        break;
+      }
+      case urdf::Geometry::BOX: {
+        cp.type = CollisionPrimitive::Type::Box;
+        const auto& d = static_cast<const urdf::Box&>(*col.geometry).dim;
+        cp.box = Eigen::Vector3d(d.x, d.y, d.z);
+        if (!(cp.box.minCoeff() > 0) || !cp.box.allFinite())
+          throw Error(w + ": box size must be three positive numbers");
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        cp.type = CollisionPrimitive::Type::Cylinder;
+        const auto& c = static_cast<const urdf::Cylinder&>(*col.geometry);
+        cp.radius = c.radius;
+        cp.length = c.length;
+        if (!(cp.radius > 0 && cp.length > 0) || !std::isfinite(cp.radius + cp.length))
+          throw Error(w + ": cylinder radius and length must be > 0");
+        break;
+      }
+      default:
+        throw Error(w + ": mesh collision geometry is not supported; describe the link "
+                        "with <sphere>, <box> or <cylinder> primitives");
+    }
+    model_.collisions.push_back(cp);
+  }
 
-  const int n = model.dof();
-  if (n == 0)
-    throw Error(urdf_file + ": no revolute joint between the root '" + model.base_link +
-                "' and the tool link '" + model.tool_link + "'");
-  if (n > kMaxDofs)
-    throw Error(urdf_file + ": " + std::to_string(n) + " revolute joints between the root '" +
-                model.base_link + "' and the tool link '" + model.tool_link +
-                "'; throwkit plans for at most " + std::to_string(kMaxDofs) +
-                " DoFs (kMaxDofs in throwkit/dof.hpp; choose a tool link closer to the root)");
+  /// The owner and frame of `child`, reached from its parent (at `li`) through joint `j`; a
+  /// revolute joint on the chain adds a body.
+  LinkInfo child_info(const urdf::Joint& j, const urdf::Link& child, const LinkInfo& li) {
+    const std::string w = urdf_file_ + ": joint '" + j.name + "'";
+    const Eigen::Isometry3d origin = to_iso(j.parent_to_joint_origin_transform);
+    const bool on_chain = chain_.count(j.name) > 0;
+    LinkInfo ci;
+    switch (j.type) {
+      case urdf::Joint::FIXED:
+        ci.owner = li.owner;
+        ci.T = li.T * origin;
+        break;
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS:
+        if (!on_chain)
+          throw Error(w + ": a revolute joint off the chain " + model_.base_link + " -> " +
+                      model_.tool_link +
+                      " is not supported (only fixed and prismatic joints may branch "
+                      "off; choose a tool link past this joint)");
+        add_body(j, child, li.T * origin, w);
+        ci.owner = static_cast<int>(model_.bodies.size()) - 1;
+        ci.T = Eigen::Isometry3d::Identity();
+        break;
+      case urdf::Joint::PRISMATIC: {
+        if (on_chain)
+          throw Error(w + ": a prismatic joint on the chain " + model_.base_link + " -> " +
+                      model_.tool_link +
+                      " is not supported (throwkit chains are revolute; prismatic joints "
+                      "off the chain, e.g. fingers, are held at their lower limit)");
+        const double lower = j.limits ? j.limits->lower : 0.0;
+        if (!std::isfinite(lower)) throw Error(w + ": <limit lower> must be finite");
+        Eigen::Vector3d ax(j.axis.x, j.axis.y, j.axis.z);
+        if (ax.norm() > 0) ax.normalize();
+        ci.owner = li.owner;
+        ci.T = li.T * origin * Eigen::Translation3d(lower * ax);
+        break;
+      }
+      default:
+        throw Error(w + ": joint type not supported (use revolute, continuous, fixed, or "
+                        "prismatic off the chain)");
+    }
+    return ci;
+  }
 
-  // Merged inertias.
-  for (int i = 0; i < n; ++i) {
+  /// A moving body for revolute/continuous joint `j` and the joint's URDF limits.
+  void add_body(const urdf::Joint& j, const urdf::Link& child, const Eigen::Isometry3d& parent_to_joint,
+                const std::string& w) {
+    Body b;
+    b.link = child.name;
+    b.joint = j.name;
+    b.parent_to_joint = parent_to_joint;
+    const Eigen::Vector3d ax(j.axis.x, j.axis.y, j.axis.z);
+    if (!(ax.norm() > 1e-12) || !ax.allFinite()) throw Error(w + ": <axis> must be a non-zero vector");
+    b.axis = ax.normalized();
+    model_.bodies.push_back(b);
+    model_.joint_names.push_back(j.name);
+    parts.emplace_back();
+    const bool cont = j.type == urdf::Joint::CONTINUOUS;
+    double lo = std::numeric_limits<double>::quiet_NaN(), hi = lo, vel = 0, eff = 0;
+    if (j.limits) {
+      if (!cont) {
+        lo = j.limits->lower;
+        hi = j.limits->upper;
+      }
+      vel = j.limits->velocity;
+      eff = j.limits->effort;
+    }
+    urdf_lower.push_back(lo);
+    urdf_upper.push_back(hi);
+    urdf_vel.push_back(vel);
+    urdf_effort.push_back(eff);
+  }
+
+  const std::string& urdf_file_;
+  const urdf::ModelInterface& urdf_;
+  const std::set<std::string> chain_;
+  RobotModel& model_;
+};
+
+/// Merged inertia of every body and the mass fixed to the base.
+void merge_inertias(RobotModel& model, const std::vector<std::vector<MassPart>>& parts) {
+  for (int i = 0; i < model.dof(); ++i) {
     MassPart mp = combine(parts[static_cast<size_t>(i + 1)]);
     model.bodies[i].mass = mp.m;
     model.bodies[i].com = mp.c;
     model.bodies[i].inertia = mp.I;
   }
   for (const auto& p : parts[0]) model.base_fixed_mass += p.m;
+}
 
-  // Tool and flange frames (must ride on the last body).
+/// Tool and flange frames; both must ride on the last body (the flange is checked here).
+void attach_tool_frames(RobotModel& model, const std::map<std::string, LinkInfo>& info,
+                        const std::string& flange_link, const YamlReader& y,
+                        const std::string& urdf_file) {
   model.tool_offset = info.at(model.tool_link).T;
-  if (!flange_link.empty()) {
-    auto it = info.find(flange_link);
-    if (it == info.end())
-      y.fail("flange_link", "'" + flange_link + "' is not a link of " + urdf_file);
-    if (it->second.owner != n - 1)
-      y.fail("flange_link", "'" + flange_link + "' must be rigidly attached to the last moving body '" +
-                                model.bodies.back().link + "' (it is not)");
-    model.flange_offset = it->second.T;
-  }
+  if (flange_link.empty()) return;
+  auto it = info.find(flange_link);
+  if (it == info.end()) y.fail("flange_link", "'" + flange_link + "' is not a link of " + urdf_file);
+  if (it->second.owner != model.dof() - 1)
+    y.fail("flange_link", "'" + flange_link + "' must be rigidly attached to the last moving body '" +
+                              model.bodies.back().link + "' (it is not)");
+  model.flange_offset = it->second.T;
+}
 
-  // ---------------------------------------------------------------- limits
-  const size_t un = static_cast<size_t>(n);
+/// Joint limits: the limits YAML overrides the URDF's position, velocity and effort limits and
+/// adds acceleration and jerk. Throws naming the file, the key and the joint.
+void read_joint_limits(const YamlReader& y, const ChainWalk& walk, RobotModel& model,
+                       const std::string& urdf_file, const std::string& limits_file) {
+  const size_t un = static_cast<size_t>(model.dof());
   auto vec = [](const std::vector<double>& v) {
     return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
   };
@@ -323,12 +318,12 @@ RobotModel load_robot_model(const std::string& urdf_file, const std::string& lim
                "value " + fmt(v[i]) + " for joint '" + model.joint_names[i] +
                    "' must be a finite number > 0");
   };
-  std::vector<double> qmin = y.get_doubles("position_min", urdf_lower, un);
-  std::vector<double> qmax = y.get_doubles("position_max", urdf_upper, un);
-  std::vector<double> vel = y.get_doubles("velocity", urdf_vel, un);
+  std::vector<double> qmin = y.get_doubles("position_min", walk.urdf_lower, un);
+  std::vector<double> qmax = y.get_doubles("position_max", walk.urdf_upper, un);
+  std::vector<double> vel = y.get_doubles("velocity", walk.urdf_vel, un);
   std::vector<double> acc = y.get_doubles("acceleration", un);
   std::vector<double> jerk = y.get_doubles("jerk", un);
-  std::vector<double> torque = y.get_doubles("torque", urdf_effort, un);
+  std::vector<double> torque = y.get_doubles("torque", walk.urdf_effort, un);
   for (size_t i = 0; i < un; ++i) {
     if (!std::isfinite(qmin[i]) || !std::isfinite(qmax[i]))
       throw Error(urdf_file + ": joint '" + model.joint_names[i] +
@@ -358,7 +353,10 @@ RobotModel load_robot_model(const std::string& urdf_file, const std::string& lim
   model.limits.qdd_max = vec(acc);
   model.limits.qddd_max = vec(jerk);
   model.limits.tau_max = vec(torque);
+}
 
+/// The optional `cartesian` section and `gravity`.
+void read_cartesian_and_gravity(const YamlReader& y, RobotModel& model) {
   if (y.has("cartesian")) {
     YamlReader c = y.child("cartesian");
     const double inf = std::numeric_limits<double>::max();
@@ -369,34 +367,91 @@ RobotModel load_robot_model(const std::string& urdf_file, const std::string& lim
   } else {
     y.ignore("cartesian");
   }
+  std::vector<double> g = y.get_doubles("gravity", {0.0, 0.0, -9.81}, 3);
+  model.gravity = Eigen::Vector3d(g[0], g[1], g[2]);
+}
 
-  {
-    std::vector<double> g = y.get_doubles("gravity", {0.0, 0.0, -9.81}, 3);
-    model.gravity = Eigen::Vector3d(g[0], g[1], g[2]);
-  }
-
-  if (y.has("mobile_base")) {
-    YamlReader b = y.child("mobile_base");
-    auto pos2 = [&](const std::string& key) {
-      std::vector<double> v = b.get_doubles(key, 2);
-      for (size_t i = 0; i < 2; ++i)
-        if (!(v[i] > 0)) b.fail(key + "[" + std::to_string(i) + "]", "value " + fmt(v[i]) + " must be > 0");
-      return Eigen::Vector2d(v[0], v[1]);
-    };
-    model.base.present = true;
-    model.base.arm_base_height = b.get_double("arm_base_height");
-    if (!(model.base.arm_base_height > 0))
-      b.fail("arm_base_height", "value " + fmt(model.base.arm_base_height) +
-                                    " must be > 0 (arm base frame height above the floor, m)");
-    model.base.max_velocity = pos2("max_velocity");
-    model.base.max_acceleration = pos2("max_acceleration");
-    model.base.max_jerk = pos2("max_jerk");
-    model.base.footprint = pos2("footprint");
-    model.base.chassis_height = b.get_double_in("chassis_height", 0.0, 0.0, 1e3);
-    b.finish();
-  } else {
+/// The optional `mobile_base` section (planar base: two more DoFs after the arm joints).
+void read_mobile_base(const YamlReader& y, RobotModel& model) {
+  if (!y.has("mobile_base")) {
     y.ignore("mobile_base");
+    return;
   }
+  YamlReader b = y.child("mobile_base");
+  auto pos2 = [&](const std::string& key) {
+    std::vector<double> v = b.get_doubles(key, 2);
+    for (size_t i = 0; i < 2; ++i)
+      if (!(v[i] > 0)) b.fail(key + "[" + std::to_string(i) + "]", "value " + fmt(v[i]) + " must be > 0");
+    return Eigen::Vector2d(v[0], v[1]);
+  };
+  model.base.present = true;
+  model.base.arm_base_height = b.get_double("arm_base_height");
+  if (!(model.base.arm_base_height > 0))
+    b.fail("arm_base_height", "value " + fmt(model.base.arm_base_height) +
+                                  " must be > 0 (arm base frame height above the floor, m)");
+  model.base.max_velocity = pos2("max_velocity");
+  model.base.max_acceleration = pos2("max_acceleration");
+  model.base.max_jerk = pos2("max_jerk");
+  model.base.footprint = pos2("footprint");
+  model.base.chassis_height = b.get_double_in("chassis_height", 0.0, 0.0, 1e3);
+  b.finish();
+}
+
+}  // namespace
+
+RobotWorkspace::RobotWorkspace(const RobotModel& model) {
+  const size_t nb = static_cast<size_t>(model.dof());
+  body_pose.assign(nb, Eigen::Isometry3d::Identity());
+  w.assign(nb, Eigen::Vector3d::Zero());
+  wd = a = f = n = z = p = w;
+  R.assign(nb, Eigen::Matrix3d::Identity());
+}
+
+RobotModel load_robot_model(const std::string& urdf_file, const std::string& limits_file_in,
+                            const std::string& tool_link_in) {
+  const urdf::ModelInterfaceSharedPtr urdf = read_urdf(urdf_file);
+  const std::string limits_file = resolve_limits_file(urdf_file, limits_file_in);
+  YamlReader y = YamlReader::load_file(limits_file);
+
+  RobotModel model;
+  model.name = urdf->getName();
+  model.urdf_file = fs::absolute(urdf_file).lexically_normal().string();
+  model.limits_file = y.file();
+  model.base_link = urdf->getRoot()->name;
+
+  const std::string yaml_tool = y.get_string("tool_link", "");
+  model.tool_link = tool_link_in.empty() ? yaml_tool : tool_link_in;
+  if (model.tool_link.empty())
+    y.fail("tool_link", "missing: name the URDF link of the release (tool) frame");
+  const std::string flange_link = y.get_string("flange_link", "");
+
+  auto tool = urdf->getLink(model.tool_link);
+  if (!tool)
+    throw Error(urdf_file + ": tool link '" + model.tool_link +
+                "' is not a link of this URDF (set tool_link in " + limits_file +
+                " or --tool to an existing link)");
+
+  // Joints on the path root -> tool.
+  std::set<std::string> chain;
+  for (auto l = tool; l && l->parent_joint; l = l->getParent()) chain.insert(l->parent_joint->name);
+  ChainWalk walk(urdf_file, *urdf, std::move(chain), model);
+  walk.visit(urdf->getRoot(), LinkInfo{});
+
+  const int n = model.dof();
+  if (n == 0)
+    throw Error(urdf_file + ": no revolute joint between the root '" + model.base_link +
+                "' and the tool link '" + model.tool_link + "'");
+  if (n > kMaxDofs)
+    throw Error(urdf_file + ": " + std::to_string(n) + " revolute joints between the root '" +
+                model.base_link + "' and the tool link '" + model.tool_link +
+                "'; throwkit plans for at most " + std::to_string(kMaxDofs) +
+                " DoFs (kMaxDofs in throwkit/dof.hpp; choose a tool link closer to the root)");
+
+  merge_inertias(model, walk.parts);
+  attach_tool_frames(model, walk.info, flange_link, y, urdf_file);
+  read_joint_limits(y, walk, model, urdf_file, limits_file);
+  read_cartesian_and_gravity(y, model);
+  read_mobile_base(y, model);
   if (model.total_dof() > kMaxDofs)
     throw Error(urdf_file + " / " + limits_file + ": " + std::to_string(model.total_dof()) +
                 " DoFs (" + std::to_string(n) + " arm joints + 2 mobile-base axes); throwkit plans for at most " +

@@ -184,20 +184,39 @@ struct Nlp {
       ~Acc() { s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count(); }
     } acc{cb_seconds, tcb};
     update(x);
-    int r = 0;
     if (grad) std::fill(grad, grad + static_cast<size_t>(m_ineq) * nvar, 0.0);
-    auto sym = [&](double val, double L, int i, const double coef[3], double extra_h,
-                   double dval_dh_extra) {
-      // (val / L)^2 - 1 <= 0; d = 2 val / L^2 * dval
-      res[r] = (val / L) * (val / L) - 1.0;
-      if (grad) {
-        const double f = 2.0 * val / (L * L);
-        const double c2[3] = {coef[0] * f, coef[1] * f, coef[2] * f};
-        row_add(grad + static_cast<size_t>(r) * nvar, i, c2, (extra_h + dval_dh_extra) * f);
+    int r = kinematic_rows(res, x, grad);
+    // Sample points: torque, height, Cartesian speed.
+    point_row.resize(points.size());
+    for (size_t pi = 0; pi < points.size(); ++pi) {
+      const auto [k, alpha] = points[pi];
+      point_row[pi] = r;
+      if (!all && !point_needed[pi]) {
+        r += per_point();
+        continue;
       }
-      ++r;
-    };
-    // Kinematics: per interval, the Bezier control points and the interior node values.
+      r = point_rows(res, x, grad, k, alpha, r);
+    }
+  }
+
+  /// Row r: (val / L)^2 - 1 <= 0, val a linear combination coef of DoF i's (p, v, a) plus
+  /// (extra_h + dval_dh_extra) in its h-derivative. Returns the next row.
+  int sym_row(double* res, double* grad, int r, double val, double L, int i, const double coef[3],
+              double extra_h, double dval_dh_extra) const {
+    // d = 2 val / L^2 * dval
+    res[r] = (val / L) * (val / L) - 1.0;
+    if (grad) {
+      const double f = 2.0 * val / (L * L);
+      const double c2[3] = {coef[0] * f, coef[1] * f, coef[2] * f};
+      row_add(grad + static_cast<size_t>(r) * nvar, i, c2, (extra_h + dval_dh_extra) * f);
+    }
+    return r + 1;
+  }
+
+  /// Kinematic rows from row 0: per interval, the Bezier control points and the interior node
+  /// values. Returns the number of rows written.
+  int kinematic_rows(double* res, const double* x, double* grad) {
+    int r = 0;
     double node0[3], node1[3];
     for (int k = 0; k < N; ++k)
       for (int i = 0; i < n; ++i) {
@@ -208,135 +227,146 @@ struct Nlp {
         {
           const double val = node0[1] + 0.5 * node0[2] * h;
           const double coef[3] = {0, 1, 0.5 * h};
-          sym(val, V[i], i, coef, 0.5 * node0[2], 0);
+          r = sym_row(res, grad, r, val, V[i], i, coef, 0.5 * node0[2], 0);
         }
         if (pos) {
           const double val = node0[0] + node0[1] * h / 3.0 - qc[i];  // P1
           const double coef[3] = {1, h / 3.0, 0};
-          sym(val, qr[i], i, coef, node0[1] / 3.0, 0);
+          r = sym_row(res, grad, r, val, qr[i], i, coef, node0[1] / 3.0, 0);
         }
         point(x, i, k, 1.0);  // node k+1
         std::copy(&pv[i * 3], &pv[i * 3] + 3, node1);
         if (pos) {
           const double val = node1[0] - node1[1] * h / 3.0 - qc[i];  // P2
           const double coef[3] = {1, -h / 3.0, 0};
-          sym(val, qr[i], i, coef, -node1[1] / 3.0, 0);
+          r = sym_row(res, grad, r, val, qr[i], i, coef, -node1[1] / 3.0, 0);
         }
         if (k + 1 < N) {
           const double ca[3] = {0, 0, 1}, cv[3] = {0, 1, 0}, cp[3] = {1, 0, 0};
-          sym(node1[2], A[i], i, ca, 0, 0);
-          sym(node1[1], V[i], i, cv, 0, 0);
-          if (pos) sym(node1[0] - qc[i], qr[i], i, cp, 0, 0);
+          r = sym_row(res, grad, r, node1[2], A[i], i, ca, 0, 0);
+          r = sym_row(res, grad, r, node1[1], V[i], i, cv, 0, 0);
+          if (pos) r = sym_row(res, grad, r, node1[0] - qc[i], qr[i], i, cp, 0, 0);
         }
       }
-    // Sample points: torque, height, Cartesian speed.
-    point_row.resize(points.size());
-    for (size_t pi = 0; pi < points.size(); ++pi) {
-      const auto [k, alpha] = points[pi];
-      point_row[pi] = r;
-      if (!all && !point_needed[pi]) {
-        r += per_point();
-        continue;
-      }
-      for (int i = 0; i < n; ++i) point(x, i, k, alpha);
-      for (int i = 0; i < na; ++i) {
-        q[i] = pv[i * 3];
-        qd[i] = pv[i * 3 + 1];
-        qdd[i] = pv[i * 3 + 2];
-      }
-      if (torque) {
-        inverse_dynamics(*robot, ws, q, qd, qdd, tau0, payload);
-        if (grad) {
-          const double eps = 1e-6;
-          for (int j = 0; j < na; ++j) {
-            qp = q;
-            qp[j] += eps;
-            inverse_dynamics(*robot, ws, qp, qd, qdd, tau1, payload);
-            Tq.col(j) = (tau1 - tau0) / eps;
-            qp = qd;
-            qp[j] += eps;
-            inverse_dynamics(*robot, ws, q, qp, qdd, tau1, payload);
-            Tv.col(j) = (tau1 - tau0) / eps;
-            qp = qdd;
-            qp[j] += 1.0;
-            inverse_dynamics(*robot, ws, q, qd, qp, tau1, payload);
-            M.col(j) = tau1 - tau0;  // exact: torque is affine in qdd
-          }
-        }
-        for (int j = 0; j < na; ++j) {
-          const double L = tau_lim[j];
-          res[r] = (tau0[j] / L) * (tau0[j] / L) - 1.0;
-          if (grad) {
-            const double f = 2.0 * tau0[j] / (L * L);
-            double* grow = grad + static_cast<size_t>(r) * nvar;
-            for (int i = 0; i < na; ++i) {
-              const double coef[3] = {f * Tq(j, i), f * Tv(j, i), f * M(j, i)};
-              row_add(grow, i, coef);
-            }
-          }
-          ++r;
-        }
-      }
-      if (height || cart) {
-        jacobian(*robot, ws, q, Jac);
-        const double sc = 0.25;  // m, row scaling
-        if (height) {
-          for (int b = 0; b <= na; ++b) {
-            const Eigen::Vector3d pb =
-                b < na ? ws.body_pose[static_cast<size_t>(b)].translation() : ws.tool.translation();
-            res[r] = (min_height - pb.z()) / sc;
-            if (grad) {
-              double* grow = grad + static_cast<size_t>(r) * nvar;
-              for (int j = 0; j < std::min(b, na); ++j) {
-                const auto& P = ws.body_pose[static_cast<size_t>(j)];
-                const Eigen::Vector3d zj = P.linear() * robot->bodies[static_cast<size_t>(j)].axis;
-                const double dz = zj.cross(pb - P.translation()).z();
-                const double coef[3] = {-dz / sc, 0, 0};
-                row_add(grow, j, coef);
-              }
-            }
-            ++r;
-          }
-        }
-        if (cart) {
-          Eigen::Vector3d v = Jac.topRows<3>() * qd;
-          if (n == na + 2) {
-            v.x() += pv[na * 3 + 1];
-            v.y() += pv[(na + 1) * 3 + 1];
-          }
-          const double L2 = vcart * vcart;
-          res[r] = v.squaredNorm() / L2 - 1.0;
-          if (grad) {
-            double* grow = grad + static_cast<size_t>(r) * nvar;
-            // d/dqd
-            for (int i = 0; i < na; ++i) {
-              const double coef[3] = {0, 2.0 * v.dot(Jac.col(i).head<3>()) / L2, 0};
-              row_add(grow, i, coef);
-            }
-            if (n == na + 2)
-              for (int b = 0; b < 2; ++b) {
-                const double coef[3] = {0, 2.0 * v[b] / L2, 0};
-                row_add(grow, na + b, coef);
-              }
-            // d/dq by forward differences of J(q) qd
-            const double eps = 1e-6;
-            for (int j = 0; j < na; ++j) {
-              qp = q;
-              qp[j] += eps;
-              jacobian(*robot, ws, qp, Jac);
-              Eigen::Vector3d v1 = Jac.topRows<3>() * qd;
-              if (n == na + 2) {
-                v1.x() += pv[na * 3 + 1];
-                v1.y() += pv[(na + 1) * 3 + 1];
-              }
-              const double coef[3] = {(v1.squaredNorm() - v.squaredNorm()) / eps / L2, 0, 0};
-              row_add(grow, j, coef);
-            }
-          }
-          ++r;
-        }
+    return r;
+  }
+
+  /// The rows of the sample point at fraction alpha of interval k, from row r: torque, height,
+  /// Cartesian speed (as enabled). Returns the next row.
+  int point_rows(double* res, const double* x, double* grad, int k, double alpha, int r) {
+    for (int i = 0; i < n; ++i) point(x, i, k, alpha);
+    for (int i = 0; i < na; ++i) {
+      q[i] = pv[i * 3];
+      qd[i] = pv[i * 3 + 1];
+      qdd[i] = pv[i * 3 + 2];
+    }
+    if (torque) r = torque_rows(res, grad, r);
+    if (height || cart) {
+      jacobian(*robot, ws, q, Jac);
+      if (height) r = height_rows(res, grad, r);
+      if (cart) r = cartesian_row(res, grad, r);
+    }
+    return r;
+  }
+
+  /// (tau_j / limit_j)^2 - 1 <= 0 per arm joint at (q, qd, qdd); gradients by forward
+  /// differences in q and qd, exactly (unit accelerations) in qdd.
+  int torque_rows(double* res, double* grad, int r) {
+    inverse_dynamics(*robot, ws, q, qd, qdd, tau0, payload);
+    if (grad) {
+      const double eps = 1e-6;
+      for (int j = 0; j < na; ++j) {
+        qp = q;
+        qp[j] += eps;
+        inverse_dynamics(*robot, ws, qp, qd, qdd, tau1, payload);
+        Tq.col(j) = (tau1 - tau0) / eps;
+        qp = qd;
+        qp[j] += eps;
+        inverse_dynamics(*robot, ws, q, qp, qdd, tau1, payload);
+        Tv.col(j) = (tau1 - tau0) / eps;
+        qp = qdd;
+        qp[j] += 1.0;
+        inverse_dynamics(*robot, ws, q, qd, qp, tau1, payload);
+        M.col(j) = tau1 - tau0;  // exact: torque is affine in qdd
       }
     }
+    for (int j = 0; j < na; ++j) {
+      const double L = tau_lim[j];
+      res[r] = (tau0[j] / L) * (tau0[j] / L) - 1.0;
+      if (grad) {
+        const double f = 2.0 * tau0[j] / (L * L);
+        double* grow = grad + static_cast<size_t>(r) * nvar;
+        for (int i = 0; i < na; ++i) {
+          const double coef[3] = {f * Tq(j, i), f * Tv(j, i), f * M(j, i)};
+          row_add(grow, i, coef);
+        }
+      }
+      ++r;
+    }
+    return r;
+  }
+
+  /// (min_height - z) / 0.25 m <= 0 for every body origin and the tool (forward kinematics in ws
+  /// at q); analytic gradients from the joint axes.
+  int height_rows(double* res, double* grad, int r) const {
+    const double sc = 0.25;  // m, row scaling
+    for (int b = 0; b <= na; ++b) {
+      const Eigen::Vector3d pb =
+          b < na ? ws.body_pose[static_cast<size_t>(b)].translation() : ws.tool.translation();
+      res[r] = (min_height - pb.z()) / sc;
+      if (grad) {
+        double* grow = grad + static_cast<size_t>(r) * nvar;
+        for (int j = 0; j < std::min(b, na); ++j) {
+          const auto& P = ws.body_pose[static_cast<size_t>(j)];
+          const Eigen::Vector3d zj = P.linear() * robot->bodies[static_cast<size_t>(j)].axis;
+          const double dz = zj.cross(pb - P.translation()).z();
+          const double coef[3] = {-dz / sc, 0, 0};
+          row_add(grow, j, coef);
+        }
+      }
+      ++r;
+    }
+    return r;
+  }
+
+  /// |v_tool|^2 / vcart^2 - 1 <= 0 (Jac at q; the base velocity added for a mobile base);
+  /// exact gradient in qd, forward differences of J(q) qd in q.
+  int cartesian_row(double* res, double* grad, int r) {
+    Eigen::Vector3d v = Jac.topRows<3>() * qd;
+    if (n == na + 2) {
+      v.x() += pv[na * 3 + 1];
+      v.y() += pv[(na + 1) * 3 + 1];
+    }
+    const double L2 = vcart * vcart;
+    res[r] = v.squaredNorm() / L2 - 1.0;
+    if (grad) {
+      double* grow = grad + static_cast<size_t>(r) * nvar;
+      // d/dqd
+      for (int i = 0; i < na; ++i) {
+        const double coef[3] = {0, 2.0 * v.dot(Jac.col(i).head<3>()) / L2, 0};
+        row_add(grow, i, coef);
+      }
+      if (n == na + 2)
+        for (int b = 0; b < 2; ++b) {
+          const double coef[3] = {0, 2.0 * v[b] / L2, 0};
+          row_add(grow, na + b, coef);
+        }
+      // d/dq by forward differences of J(q) qd
+      const double eps = 1e-6;
+      for (int j = 0; j < na; ++j) {
+        qp = q;
+        qp[j] += eps;
+        jacobian(*robot, ws, qp, Jac);
+        Eigen::Vector3d v1 = Jac.topRows<3>() * qd;
+        if (n == na + 2) {
+          v1.x() += pv[na * 3 + 1];
+          v1.y() += pv[(na + 1) * 3 + 1];
+        }
+        const double coef[3] = {(v1.squaredNorm() - v.squaredNorm()) / eps / L2, 0, 0};
+        row_add(grow, j, coef);
+      }
+    }
+    return r + 1;
   }
 
   void eq(double* res, const double* x, double* grad) {
@@ -584,17 +614,9 @@ const char* nlopt_name(nlopt_result r) {
   }
 }
 
-}  // namespace
-
-TrajectoryResult generate(const Problem& prob, const TrajectoryRequest& request,
-                          const KinematicLimits& limits, const Options& opt, Stats* stats) {
-  const auto t_start = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  };
-  Stats local;
-  Stats& st = stats ? *stats : local;
-  st = Stats{};
+/// The robot of `prob` after checking the problem against the limits and options; throws
+/// throwkit::Error naming what does not fit.
+const RobotModel& checked_robot(const Problem& prob, const KinematicLimits& limits, const Options& opt) {
   if (!prob.robot) throw Error("trajectory/mpc: no robot model (PluginContext.robot is null)");
   const RobotModel& robot = *prob.robot;
   const int n = limits.dofs();
@@ -604,133 +626,216 @@ TrajectoryResult generate(const Problem& prob, const TrajectoryRequest& request,
                 robot.name + "' has " + std::to_string(na) + " arm joints" +
                 (robot.base.present ? " (+2 base DoFs)" : ""));
   if (opt.intervals < 2) throw Error("trajectory/mpc: intervals must be >= 2");
-  const bool braking = opt.braking && request.braking;
-  const Checker checker{prob, limits, opt};
-  TrajectoryResult res;
+  return robot;
+}
 
-  // 1. warm start: the jerk-limited trajectory to the target
-  TrajectoryRequest approach_req = request;
-  approach_req.braking = false;
-  TrajectoryResult warm = otg::generate_jerk_limited(approach_req, limits, {});
-  if (warm.trajectory.dofs() == 0) {
-    set_failure(res, warm.status, warm.failing_dof, warm.quantity);
-    res.reason = "no jerk-limited warm start: " + warm.reason;
-    res.compute_seconds = st.solve_seconds = elapsed();
-    return res;
+/// SLSQP on the transcribed problem from x with constraint generation: after each solve the rows
+/// not handed to SLSQP are re-checked, and violated (or near-active) ones are added for another
+/// solve (at most 6 rounds). x becomes the last solution NLopt returned without error. Returns
+/// the last NLopt result.
+nlopt_result solve_with_row_generation(Nlp& P, std::vector<double>& x, const std::vector<double>& lb,
+                                       const std::vector<double>& ub, const std::vector<double>& tol_in,
+                                       const std::vector<double>& tol_eq, const Options& opt,
+                                       double slack, Stats& st) {
+  P.xlast.clear();
+  P.select(x.data(), slack);
+  nlopt_result r = NLOPT_FAILURE;
+  for (int round = 0; round < 6; ++round) {
+    nlopt_opt o = nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(P.nvar));
+    nlopt_set_lower_bounds(o, lb.data());
+    nlopt_set_upper_bounds(o, ub.data());
+    nlopt_set_min_objective(o, objective_cb, &P);
+    if (!P.sel.empty())
+      nlopt_add_inequality_mconstraint(o, static_cast<unsigned>(P.sel.size()), ineq_cb, &P,
+                                       tol_in.data());
+    nlopt_add_equality_mconstraint(o, static_cast<unsigned>(P.m_eq), eq_cb, &P, tol_eq.data());
+    nlopt_set_ftol_rel(o, opt.ftol_rel);
+    nlopt_set_xtol_rel(o, opt.xtol_rel);
+    nlopt_set_maxeval(o, opt.max_evaluations);
+    double fval = 0;
+    std::vector<double> xt = x;
+    r = nlopt_optimize(o, xt.data(), &fval);
+    nlopt_destroy(o);
+    ++st.solves;
+    if (r < 0 && r != NLOPT_ROUNDOFF_LIMITED) break;
+    x = xt;
+    // excluded rows violated at the solution: add them (and the near-active ones), solve again;
+    // so also when SLSQP stopped (ftol) at a point that violates its own rows
+    const bool missing = P.select(x.data(), slack) > 1e-9;
+    double viol = 0;
+    for (int sr : P.sel) viol = std::max(viol, P.full_res[static_cast<size_t>(sr)]);
+    std::vector<double> e(static_cast<size_t>(P.m_eq));
+    P.eq(e.data(), x.data(), nullptr);
+    for (double v : e) viol = std::max(viol, std::abs(v));
+    if (!missing && viol <= 1e-7) break;
   }
-  const double T0 = warm.trajectory.target_time();
-  st.warm_duration = T0;
-  Trajectory warm_full = warm.trajectory;
-  Check wc = checker.finish(warm_full, request.target, braking);
-  st.warm_valid = wc.what.empty();
-  st.warm_violation = wc.what;
-  if (st.warm_valid && !opt.always_optimize) {
-    set_ok(res);
-    res.trajectory = std::move(warm_full);
-    res.reason =
-        "note: the jerk-limited warm start already satisfies every constraint; it is time-optimal "
-        "under the kinematic limits, so the MPC cannot shorten it and returns it unchanged";
-    st.returned_warm = true;
-    res.compute_seconds = st.solve_seconds = elapsed();
-    return res;
+  return r;
+}
+
+/// One generate() call: run() is the sequence of stages, one method each (warm start, start
+/// check, transcription, initial guess, optimisation with retries, and the result).
+class Generation {
+ public:
+  Generation(const Problem& prob, const TrajectoryRequest& request, const KinematicLimits& limits,
+             const Options& opt, Stats& st, std::chrono::steady_clock::time_point t_start)
+      : prob_(prob),
+        request_(request),
+        limits_(limits),
+        opt_(opt),
+        st_(st),
+        t_start_(t_start),
+        robot_(checked_robot(prob, limits, opt)),
+        n_(limits.dofs()),
+        na_(robot_.dof()),
+        braking_(opt.braking && request.braking),
+        checker_{prob, limits, opt} {
+    approach_req_ = request;
+    approach_req_.braking = false;
   }
-  if (T0 <= 0) {
-    set_failure(res, wc, false);
-    res.reason = "trajectory/mpc: start equals target but the state violates: " + wc.what;
-    res.compute_seconds = st.solve_seconds = elapsed();
-    return res;
+
+  TrajectoryResult run() {
+    if (!warm_start() || !start_admissible()) return finish();
+    Nlp P(robot_);
+    transcribe(P);
+    std::vector<double> x = initial_guess(P);
+    optimise(P, x);
+    return finish();
   }
-  // The start state itself must be admissible for the path constraints to be satisfiable.
-  if (opt.height_constraint) {
-    Trajectory still(n);
-    still.resize(n);
-    for (int i = 0; i < n; ++i) still.append(i, JerkSegment{0, 0, request.start.q[i], 0, 0, 0});
-    const std::string h = check_height(still, robot, prob.min_height, 1.0);
-    if (!h.empty()) {
-      set_failure(res, TrajectoryStatus::dynamic_limits, -1, Quantity::height);
-      res.reason = "trajectory/mpc: start configuration violates the height constraint: " + h;
-      res.compute_seconds = st.solve_seconds = elapsed();
-      return res;
+
+ private:
+  TrajectoryResult finish() {
+    res_.compute_seconds = st_.solve_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start_).count();
+    return std::move(res_);
+  }
+
+  /// Stage 1: the jerk-limited trajectory to the target, checked with its braking tail. Returns
+  /// false when that decides the result: no warm start, a valid one returned unchanged, or a
+  /// start equal to the target that violates a limit.
+  bool warm_start() {
+    warm_ = otg::generate_jerk_limited(approach_req_, limits_, {});
+    if (warm_.trajectory.dofs() == 0) {
+      set_failure(res_, warm_.status, warm_.failing_dof, warm_.quantity);
+      res_.reason = "no jerk-limited warm start: " + warm_.reason;
+      return false;
     }
-  }
-
-  // 2. the transcribed problem
-  Nlp P(robot);
-  P.n = n;
-  P.na = na;
-  P.N = opt.intervals;
-  P.nvar = n * P.N + 1;
-  P.robot = &robot;
-  P.payload = prob.payload_mass;
-  P.min_height = prob.min_height + opt.height_margin;
-  P.T_ref = T0;
-  P.pos = limits.q_min.size() == n && limits.q_max.size() == n;
-  P.torque = opt.torque_constraint && robot.limits.tau_max.size() == na;
-  P.height = opt.height_constraint;
-  P.cart = opt.cartesian_constraint && robot.cartesian.max_speed > 0;
-  const double km = 1.0 - opt.kinematic_margin;
-  P.V.resize(n);
-  P.A.resize(n);
-  P.J.resize(n);
-  P.qc.resize(n);
-  P.qr.resize(n);
-  for (int i = 0; i < n; ++i) {
-    P.V[i] = limits.qd_max[i] * km;
-    P.A[i] = limits.qdd_max[i] * km;
-    P.J[i] = limits.qddd_max[i] * km;
-    if (P.pos) {
-      P.qc[i] = 0.5 * (limits.q_min[i] + limits.q_max[i]);
-      P.qr[i] = 0.5 * (limits.q_max[i] - limits.q_min[i]) * km;
+    T0_ = warm_.trajectory.target_time();
+    st_.warm_duration = T0_;
+    warm_full_ = warm_.trajectory;
+    Check wc = checker_.finish(warm_full_, request_.target, braking_);
+    st_.warm_valid = wc.what.empty();
+    st_.warm_violation = wc.what;
+    if (st_.warm_valid && !opt_.always_optimize) {
+      set_ok(res_);
+      res_.trajectory = std::move(warm_full_);
+      res_.reason =
+          "note: the jerk-limited warm start already satisfies every constraint; it is time-optimal "
+          "under the kinematic limits, so the MPC cannot shorten it and returns it unchanged";
+      st_.returned_warm = true;
+      return false;
     }
+    if (T0_ <= 0) {
+      set_failure(res_, wc, false);
+      res_.reason = "trajectory/mpc: start equals target but the state violates: " + wc.what;
+      return false;
+    }
+    return true;
   }
-  double torque_margin = opt.torque_margin, cart_margin = opt.cartesian_margin;
-  P.tau_lim.resize(na);
-  P.s0.resize(3 * n);
-  P.sT.resize(3 * n);
-  for (int i = 0; i < n; ++i) {
-    P.s0[i * 3] = request.start.q[i];
-    P.s0[i * 3 + 1] = request.start.qd[i];
-    P.s0[i * 3 + 2] = request.start.qdd[i];
-    P.sT[i * 3] = request.target.q[i];
-    P.sT[i * 3 + 1] = request.target.qd[i];
-    P.sT[i * 3 + 2] = request.target.qdd[i];
-  }
-  P.S.assign(static_cast<size_t>(3 * n * (P.N + 1)), 0.0);
-  P.Sh = P.S;
-  for (int k = 0; k < P.N; ++k) {
-    if (k > 0) P.points.emplace_back(k - 1, 1.0);  // node k
-    P.points.emplace_back(k, 0.5);                 // midpoint of interval k
-  }
-  P.pv.assign(static_cast<size_t>(3 * n), 0.0);
-  P.gw.assign(static_cast<size_t>(3 * n * P.N), 0.0);
-  P.gh.assign(static_cast<size_t>(3 * n), 0.0);
-  P.q.resize(na);
-  P.qd.resize(na);
-  P.qdd.resize(na);
-  P.tau0.resize(na);
-  P.tau1.resize(na);
-  P.qp.resize(na);
-  P.Tq.resize(na, na);
-  P.Tv.resize(na, na);
-  P.M.resize(na, na);
-  P.Jac.resize(6, na);
-  P.m_ineq = P.count_ineq();
-  P.m_eq = 3 * n;
-  P.full_res.assign(static_cast<size_t>(P.m_ineq), 0.0);
-  P.full_grad.assign(static_cast<size_t>(P.m_ineq) * P.nvar, 0.0);
-  P.in_sel.assign(static_cast<size_t>(P.m_ineq), 0);
 
-  // warm start resampled on the grid: mean jerk per interval, then the exact endpoint correction.
-  // The grid cannot follow the OTG's switching times, so the resampled profile is taken from the
-  // OTG with acceleration and jerk scaled by warm_scale, which leaves room for the resampling
-  // error (the unscaled one if that has no profile).
-  std::vector<double> x(static_cast<size_t>(P.nvar));
-  {
+  /// Stage 2: the start state itself must be admissible for the path constraints to be
+  /// satisfiable (height). Returns false, with the result set, if it is not.
+  bool start_admissible() {
+    if (!opt_.height_constraint) return true;
+    Trajectory still(n_);
+    still.resize(n_);
+    for (int i = 0; i < n_; ++i) still.append(i, JerkSegment{0, 0, request_.start.q[i], 0, 0, 0});
+    const std::string h = check_height(still, robot_, prob_.min_height, 1.0);
+    if (h.empty()) return true;
+    set_failure(res_, TrajectoryStatus::dynamic_limits, -1, Quantity::height);
+    res_.reason = "trajectory/mpc: start configuration violates the height constraint: " + h;
+    return false;
+  }
+
+  /// Stage 3: the transcribed problem (sizes, limits with margins, boundary states, sample
+  /// points, buffers).
+  void transcribe(Nlp& P) const {
+    const int n = n_, na = na_;
+    P.n = n;
+    P.na = na;
+    P.N = opt_.intervals;
+    P.nvar = n * P.N + 1;
+    P.robot = &robot_;
+    P.payload = prob_.payload_mass;
+    P.min_height = prob_.min_height + opt_.height_margin;
+    P.T_ref = T0_;
+    P.pos = limits_.q_min.size() == n && limits_.q_max.size() == n;
+    P.torque = opt_.torque_constraint && robot_.limits.tau_max.size() == na;
+    P.height = opt_.height_constraint;
+    P.cart = opt_.cartesian_constraint && robot_.cartesian.max_speed > 0;
+    const double km = 1.0 - opt_.kinematic_margin;
+    P.V.resize(n);
+    P.A.resize(n);
+    P.J.resize(n);
+    P.qc.resize(n);
+    P.qr.resize(n);
+    for (int i = 0; i < n; ++i) {
+      P.V[i] = limits_.qd_max[i] * km;
+      P.A[i] = limits_.qdd_max[i] * km;
+      P.J[i] = limits_.qddd_max[i] * km;
+      if (P.pos) {
+        P.qc[i] = 0.5 * (limits_.q_min[i] + limits_.q_max[i]);
+        P.qr[i] = 0.5 * (limits_.q_max[i] - limits_.q_min[i]) * km;
+      }
+    }
+    P.tau_lim.resize(na);
+    P.s0.resize(3 * n);
+    P.sT.resize(3 * n);
+    for (int i = 0; i < n; ++i) {
+      P.s0[i * 3] = request_.start.q[i];
+      P.s0[i * 3 + 1] = request_.start.qd[i];
+      P.s0[i * 3 + 2] = request_.start.qdd[i];
+      P.sT[i * 3] = request_.target.q[i];
+      P.sT[i * 3 + 1] = request_.target.qd[i];
+      P.sT[i * 3 + 2] = request_.target.qdd[i];
+    }
+    P.S.assign(static_cast<size_t>(3 * n * (P.N + 1)), 0.0);
+    P.Sh = P.S;
+    for (int k = 0; k < P.N; ++k) {
+      if (k > 0) P.points.emplace_back(k - 1, 1.0);  // node k
+      P.points.emplace_back(k, 0.5);                 // midpoint of interval k
+    }
+    P.pv.assign(static_cast<size_t>(3 * n), 0.0);
+    P.gw.assign(static_cast<size_t>(3 * n * P.N), 0.0);
+    P.gh.assign(static_cast<size_t>(3 * n), 0.0);
+    P.q.resize(na);
+    P.qd.resize(na);
+    P.qdd.resize(na);
+    P.tau0.resize(na);
+    P.tau1.resize(na);
+    P.qp.resize(na);
+    P.Tq.resize(na, na);
+    P.Tv.resize(na, na);
+    P.M.resize(na, na);
+    P.Jac.resize(6, na);
+    P.m_ineq = P.count_ineq();
+    P.m_eq = 3 * n;
+    P.full_res.assign(static_cast<size_t>(P.m_ineq), 0.0);
+    P.full_grad.assign(static_cast<size_t>(P.m_ineq) * P.nvar, 0.0);
+    P.in_sel.assign(static_cast<size_t>(P.m_ineq), 0);
+  }
+
+  /// Stage 4: the warm start resampled on the grid: mean jerk per interval, then the exact
+  /// endpoint correction. The grid cannot follow the OTG's switching times, so the resampled
+  /// profile is taken from the OTG with acceleration and jerk scaled by warm_scale, which leaves
+  /// room for the resampling error (the unscaled one if that has no profile).
+  std::vector<double> initial_guess(const Nlp& P) const {
+    const int n = n_;
+    std::vector<double> x(static_cast<size_t>(P.nvar));
     otg::GenerateOptions go;
-    go.acceleration_scale = go.jerk_scale = opt.warm_scale;
-    TrajectoryResult ws = otg::generate_jerk_limited(approach_req, limits, go);
-    const Trajectory& src = ws.trajectory.dofs() ? ws.trajectory : warm.trajectory;
-    const double Ts = src.target_time() > 0 ? src.target_time() : T0;
+    go.acceleration_scale = go.jerk_scale = opt_.warm_scale;
+    TrajectoryResult ws = otg::generate_jerk_limited(approach_req_, limits_, go);
+    const Trajectory& src = ws.trajectory.dofs() ? ws.trajectory : warm_.trajectory;
+    const double Ts = src.target_time() > 0 ? src.target_time() : T0_;
     const double h0 = Ts / P.N;
     Eigen::VectorXd q(n), qd(n), a0(n), a1(n);
     src.sample(0, q, qd, a0);
@@ -742,122 +847,133 @@ TrajectoryResult generate(const Problem& prob, const TrajectoryRequest& request,
     x[P.nvar - 1] = h0;
     fix_endpoint(P, x);
     for (int k = 0; k < P.nvar - 1; ++k) x[k] = std::clamp(x[k], -1.0, 1.0);
+    return x;
   }
-  std::vector<double> lb(static_cast<size_t>(P.nvar), -1.0), ub(static_cast<size_t>(P.nvar), 1.0);
-  // The OTG duration is the minimum time under the kinematic limits alone (synchronised, blocked
-  // intervals respected), so no grid trajectory can be shorter: a sound lower bound on h that
-  // also keeps SLSQP from collapsing h while excluded rows are not yet seen.
-  lb.back() = T0 / P.N * (1 - 1e-9);
-  ub.back() = std::max(10.0 * T0 / P.N, 0.5);
-  std::vector<double> tol_in(static_cast<size_t>(P.m_ineq), 1e-9), tol_eq(static_cast<size_t>(P.m_eq), 1e-10);
-  const double slack = opt.screen_slack > 0 ? opt.screen_slack : 1e300;
 
-  st.optimized = true;
-  std::string last_fail = "not solved";
-  Check last_check;  // the last failure (no_braking_profile etc.); solver_failed if none
-  bool solver_error = true;
-  for (int attempt = 0; attempt <= opt.retries; ++attempt) {
-    for (int j = 0; j < na && P.torque; ++j) P.tau_lim[j] = robot.limits.tau_max[j] * (1.0 - torque_margin);
-    P.vcart = robot.cartesian.max_speed * (1.0 - cart_margin);
-    P.xlast.clear();
-    P.select(x.data(), slack);
-    nlopt_result r = NLOPT_FAILURE;
-    for (int round = 0; round < 6; ++round) {
-      nlopt_opt o = nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(P.nvar));
-      nlopt_set_lower_bounds(o, lb.data());
-      nlopt_set_upper_bounds(o, ub.data());
-      nlopt_set_min_objective(o, objective_cb, &P);
-      if (!P.sel.empty())
-        nlopt_add_inequality_mconstraint(o, static_cast<unsigned>(P.sel.size()), ineq_cb, &P,
-                                         tol_in.data());
-      nlopt_add_equality_mconstraint(o, static_cast<unsigned>(P.m_eq), eq_cb, &P, tol_eq.data());
-      nlopt_set_ftol_rel(o, opt.ftol_rel);
-      nlopt_set_xtol_rel(o, opt.xtol_rel);
-      nlopt_set_maxeval(o, opt.max_evaluations);
-      double fval = 0;
-      std::vector<double> xt = x;
-      r = nlopt_optimize(o, xt.data(), &fval);
-      nlopt_destroy(o);
-      ++st.solves;
-      if (r < 0 && r != NLOPT_ROUNDOFF_LIMITED) break;
-      x = xt;
-      // excluded rows violated at the solution: add them (and the near-active ones), solve again;
-      // so also when SLSQP stopped (ftol) at a point that violates its own rows
-      const bool missing = P.select(x.data(), slack) > 1e-9;
-      double viol = 0;
-      for (int sr : P.sel) viol = std::max(viol, P.full_res[static_cast<size_t>(sr)]);
-      std::vector<double> e(static_cast<size_t>(P.m_eq));
-      P.eq(e.data(), x.data(), nullptr);
-      for (double v : e) viol = std::max(viol, std::abs(v));
-      if (!missing && viol <= 1e-7) break;
-    }
-    st.nlopt_result = static_cast<int>(r);
-    st.constraints = static_cast<int>(P.sel.size());
-    if (r < 0 && r != NLOPT_ROUNDOFF_LIMITED) {
-      last_fail = std::string("NLopt SLSQP failed (") + nlopt_name(r) + ")";
-      solver_error = true;
-      break;
-    }
-    std::vector<double> xs = x;
-    fix_endpoint(P, xs);
-    Trajectory traj = build(P, xs);
-    Check c = checker.finish(traj, request.target, braking);
-    if (c.what.empty()) {
-      st.mpc_duration = traj.target_time();
-      std::ostringstream note;
-      note.precision(6);
-      if (st.warm_valid && traj.target_time() >= T0) {
-        // never longer than a valid warm start
-        set_ok(res);
-        res.trajectory = std::move(warm_full);
-        st.returned_warm = true;
-        note << "note: the MPC (" << traj.target_time() << " s) did not improve the valid "
-             << "jerk-limited warm start (" << T0 << " s); returning the warm start";
-      } else {
-        set_ok(res);
-        res.trajectory = std::move(traj);
-        if (!st.warm_valid)
-          note << "repaired the jerk-limited warm start (" << T0 << " s; " << st.warm_violation
-               << "): " << st.mpc_duration << " s";
+  /// Stage 5: SLSQP from x, its result checked densely with the braking tail; after a torque,
+  /// Cartesian-speed or height violation the sample-point margin of what failed is widened and
+  /// the problem solved again from there (opt.retries times). Sets the result either way.
+  void optimise(Nlp& P, std::vector<double>& x) {
+    std::vector<double> lb(static_cast<size_t>(P.nvar), -1.0), ub(static_cast<size_t>(P.nvar), 1.0);
+    // The OTG duration is the minimum time under the kinematic limits alone (synchronised,
+    // blocked intervals respected), so no grid trajectory can be shorter: a sound lower bound on
+    // h that also keeps SLSQP from collapsing h while excluded rows are not yet seen.
+    lb.back() = T0_ / P.N * (1 - 1e-9);
+    ub.back() = std::max(10.0 * T0_ / P.N, 0.5);
+    std::vector<double> tol_in(static_cast<size_t>(P.m_ineq), 1e-9), tol_eq(static_cast<size_t>(P.m_eq), 1e-10);
+    const double slack = opt_.screen_slack > 0 ? opt_.screen_slack : 1e300;
+
+    st_.optimized = true;
+    double torque_margin = opt_.torque_margin, cart_margin = opt_.cartesian_margin;
+    std::string last_fail = "not solved";
+    Check last_check;  // the last result's failure, when solver_error is false
+    bool solver_error = true;
+    for (int attempt = 0; attempt <= opt_.retries; ++attempt) {
+      for (int j = 0; j < na_ && P.torque; ++j) P.tau_lim[j] = robot_.limits.tau_max[j] * (1.0 - torque_margin);
+      P.vcart = robot_.cartesian.max_speed * (1.0 - cart_margin);
+      const nlopt_result r = solve_with_row_generation(P, x, lb, ub, tol_in, tol_eq, opt_, slack, st_);
+      st_.nlopt_result = static_cast<int>(r);
+      st_.constraints = static_cast<int>(P.sel.size());
+      if (r < 0 && r != NLOPT_ROUNDOFF_LIMITED) {
+        last_fail = std::string("NLopt SLSQP failed (") + nlopt_name(r) + ")";
+        solver_error = true;
+        break;
       }
-      res.reason = note.str();
-      st.evaluations = P.evals;
-      st.callback_seconds = P.cb_seconds;
-      res.compute_seconds = st.solve_seconds = elapsed();
-      return res;
+      std::vector<double> xs = x;
+      fix_endpoint(P, xs);
+      Trajectory traj = build(P, xs);
+      Check c = checker_.finish(traj, request_.target, braking_);
+      if (c.what.empty()) {
+        accept(P, std::move(traj));
+        return;
+      }
+      last_fail = std::string("SLSQP (") + nlopt_name(r) + ", " + std::to_string(P.evals) +
+                  " evaluations) result violates " + c.what;
+      last_check = c;
+      solver_error = false;
+      // widen the sample-point margin of what failed and solve again from here
+      if (c.quantity == Quantity::torque)
+        torque_margin = std::min(0.5, 2 * torque_margin + 0.01);
+      else if (c.quantity == Quantity::cartesian_speed)
+        cart_margin = std::min(0.5, 2 * cart_margin + 0.01);
+      else if (c.quantity == Quantity::height)
+        P.min_height += std::max(opt_.height_margin, 0.005);
+      else
+        break;  // kinematic or braking failures: a margin does not help
     }
-    last_fail = std::string("SLSQP (") + nlopt_name(r) + ", " + std::to_string(P.evals) +
-                " evaluations) result violates " + c.what;
-    last_check = c;
-    solver_error = false;
-    // widen the sample-point margin of what failed and solve again from here
-    if (c.quantity == Quantity::torque)
-      torque_margin = std::min(0.5, 2 * torque_margin + 0.01);
-    else if (c.quantity == Quantity::cartesian_speed)
-      cart_margin = std::min(0.5, 2 * cart_margin + 0.01);
-    else if (c.quantity == Quantity::height)
-      P.min_height += std::max(opt.height_margin, 0.005);
-    else
-      break;  // kinematic or braking failures: a margin does not help
+    give_up(P, last_fail, last_check, solver_error);
   }
-  st.evaluations = P.evals;
-  st.callback_seconds = P.cb_seconds;
-  if (st.warm_valid) {
-    set_ok(res);
-    res.trajectory = std::move(warm_full);
-    st.returned_warm = true;
-    res.reason = "note: the MPC could not improve the valid jerk-limited warm start (" + last_fail +
-                 "); returning the warm start";
-  } else {
+
+  /// Stage 6a: a valid optimised trajectory; never longer than a valid warm start.
+  void accept(const Nlp& P, Trajectory traj) {
+    st_.mpc_duration = traj.target_time();
+    std::ostringstream note;
+    note.precision(6);
+    if (st_.warm_valid && traj.target_time() >= T0_) {
+      set_ok(res_);
+      res_.trajectory = std::move(warm_full_);
+      st_.returned_warm = true;
+      note << "note: the MPC (" << traj.target_time() << " s) did not improve the valid "
+           << "jerk-limited warm start (" << T0_ << " s); returning the warm start";
+    } else {
+      set_ok(res_);
+      res_.trajectory = std::move(traj);
+      if (!st_.warm_valid)
+        note << "repaired the jerk-limited warm start (" << T0_ << " s; " << st_.warm_violation
+             << "): " << st_.mpc_duration << " s";
+    }
+    res_.reason = note.str();
+    st_.evaluations = P.evals;
+    st_.callback_seconds = P.cb_seconds;
+  }
+
+  /// Stage 6b: no valid optimised trajectory: the valid warm start if there is one, else the
+  /// failure of the last attempt (solver_error: NLopt itself failed).
+  void give_up(const Nlp& P, const std::string& last_fail, const Check& last_check, bool solver_error) {
+    st_.evaluations = P.evals;
+    st_.callback_seconds = P.cb_seconds;
+    if (st_.warm_valid) {
+      set_ok(res_);
+      res_.trajectory = std::move(warm_full_);
+      st_.returned_warm = true;
+      res_.reason = "note: the MPC could not improve the valid jerk-limited warm start (" + last_fail +
+                    "); returning the warm start";
+      return;
+    }
     if (solver_error)
-      set_failure(res, TrajectoryStatus::solver_failed, -1, Quantity::none);
+      set_failure(res_, TrajectoryStatus::solver_failed, -1, Quantity::none);
     else
-      set_failure(res, last_check, true);
-    res.reason = "trajectory/mpc could not repair the jerk-limited warm start (" + num(T0) +
-                 " s; " + st.warm_violation + "): " + last_fail;
+      set_failure(res_, last_check, true);
+    res_.reason = "trajectory/mpc could not repair the jerk-limited warm start (" + num(T0_) +
+                  " s; " + st_.warm_violation + "): " + last_fail;
   }
-  res.compute_seconds = st.solve_seconds = elapsed();
-  return res;
+
+  const Problem& prob_;
+  const TrajectoryRequest& request_;
+  const KinematicLimits& limits_;
+  const Options& opt_;
+  Stats& st_;
+  const std::chrono::steady_clock::time_point t_start_;
+  const RobotModel& robot_;
+  const int n_, na_;
+  const bool braking_;
+  const Checker checker_;
+  TrajectoryRequest approach_req_;
+  TrajectoryResult warm_;    // the jerk-limited approach (no braking tail)
+  Trajectory warm_full_;     // warm_ with the braking tail the checks added
+  double T0_ = 0;            // warm start's time to the target (s)
+  TrajectoryResult res_;
+};
+
+}  // namespace
+
+TrajectoryResult generate(const Problem& prob, const TrajectoryRequest& request,
+                          const KinematicLimits& limits, const Options& opt, Stats* stats) {
+  const auto t_start = std::chrono::steady_clock::now();
+  Stats local;
+  Stats& st = stats ? *stats : local;
+  st = Stats{};
+  return Generation(prob, request, limits, opt, st, t_start).run();
 }
 
 }  // namespace throwkit::mpc
