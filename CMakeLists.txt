@@ -37,9 +37,19 @@ find_package(Boost REQUIRED COMPONENTS serialization filesystem system)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(ThrowkitPlugin)
 
+# The layers, each on the ones before it: the core library, the plugins (and the small
+# libraries some of them export), the applications (experiments, the pick-and-throw sequence),
+# the command-line program.
 add_subdirectory(core)
 add_subdirectory(plugins)
+add_subdirectory(core/apps)
+add_subdirectory(core/cli)
 
+# Reference implementations the tests and benchmarks check the shipped ones against (never
+# linked into a shipped library or program).
+if(THROWKIT_BUILD_TESTS OR THROWKIT_BUILD_BENCH)
+  add_subdirectory(tests/reference)
+endif()
 if(THROWKIT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -13,6 +13,7 @@
 #include "throwkit/planner.hpp"
 #include "throwkit/registry.hpp"
 #include "throwkit/yaml_reader.hpp"
+#include "throwkit_apps/experiment_range.hpp"
 
 using namespace throwkit;
 
@@ -24,14 +25,11 @@ Setup& setup_of(const std::string& name) {
   return *s;
 }
 
+// n targets over the experiment range (TargetStream, seed 42).
 std::vector<Eigen::Vector3d> targets(int n) {
-  std::mt19937 rng(42);
-  std::uniform_real_distribution<double> d(0.6, 1.3), z(-0.3, -0.05), az(-M_PI, M_PI);
+  experiments::TargetStream stream(42);
   std::vector<Eigen::Vector3d> out;
-  for (int i = 0; i < n; ++i) {
-    double r = d(rng), a = az(rng);
-    out.emplace_back(r * std::cos(a), r * std::sin(a), z(rng));
-  }
+  for (int i = 0; i < n; ++i) out.push_back(stream.next_position());
   return out;
 }
 

@@ -1,4 +1,5 @@
-# throwkit::core — the library every plugin and the CLI link against.
+# throwkit::core — the library every plugin and application links against. It includes no plugin
+# header and links no plugin library: plugins/ builds on it, core/apps/ and core/cli/ on both.
 file(GLOB THROWKIT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(throwkit_core SHARED ${THROWKIT_CORE_SOURCES})
 add_library(throwkit::core ALIAS throwkit_core)
@@ -17,15 +18,3 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/build_paths.hpp.in
 install(TARGETS throwkit_core EXPORT throwkitTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/throwkit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-
-# The pick-and-throw sequence (OMPL + the FCL checker of plugins/feasibility_fcl): own static library.
-add_subdirectory(sequence)
-
-# The command-line program.
-file(GLOB THROWKIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(throwkit ${THROWKIT_CLI_SOURCES})
-target_compile_options(throwkit PRIVATE ${THROWKIT_WARNINGS})
-target_link_libraries(throwkit PRIVATE throwkit_core throwkit_sequence CLI11::CLI11 Threads::Threads)
-target_include_directories(throwkit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-set_target_properties(throwkit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-install(TARGETS throwkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -5,7 +5,8 @@ set(THROWKIT_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
 
 add_subdirectory(plugins)
 add_subdirectory(conformance)
-add_subdirectory(reference)
+# tests/reference (the reference implementations) is added by the top-level CMakeLists: the
+# benchmarks link it too.
 
 # Every tests/unit/test_*.cpp is one gtest executable. Extra libraries or definitions go in
 # tests/unit/test_<name>.cmake, included with TEST_TARGET set.

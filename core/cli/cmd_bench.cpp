@@ -1,5 +1,5 @@
-// `throwkit bench plan`: plan latency over the D4.5 experiment range (box 0.6-1.3 m from the base,
-// 0.05-0.3 m below it, any direction), one thread; the ratio to the exhaustive variant; the
+// `throwkit bench plan`: plan latency over the D4.5 experiment range (experiment_range.hpp,
+// TargetStream), one thread; the ratio to the exhaustive variant; the
 // verified replanning rate for a moving box; the feasible share with and without the Cartesian
 // speed limit.
 #include <algorithm>
@@ -7,12 +7,12 @@
 #include <cmath>
 #include <ctime>
 #include <map>
-#include <random>
 
 #include "command.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/planner.hpp"
 #include "throwkit/progress.hpp"
+#include "throwkit_apps/experiment_range.hpp"
 
 namespace throwkit::cli {
 namespace {
@@ -62,13 +62,9 @@ CommandRegistration reg_bench(80, [](CLI::App& app) {
     nocap_opt.cartesian_limit = false;
     Planner nocap(*setup, nocap_opt);
 
-    std::mt19937 rng(a->seed);
-    std::uniform_real_distribution<double> dist(0.6, 1.3), height(-0.3, -0.05), az(-M_PI, M_PI);
+    experiments::TargetStream stream(a->seed);
     std::vector<Eigen::Vector3d> targets;
-    for (int i = 0; i < a->targets; ++i) {
-      double r = dist(rng), th = az(rng);
-      targets.emplace_back(r * std::cos(th), r * std::sin(th), height(rng));
-    }
+    for (int i = 0; i < a->targets; ++i) targets.push_back(stream.next_position());
     std::vector<double> lat, lat_ex, lat_feasible, cpu, cpu_ex;
     std::map<std::string, std::vector<double>> stages;  // timing_ms per stage, best-first planner
     int feasible = 0, feasible_nocap = 0, same_best = 0, both = 0;

@@ -1,6 +1,6 @@
 // `throwkit build hedgehog --config C [--samples N] [--json] [--no-progress] [--rebuild] [--no-cap]`:
 // builds (or loads from the cache) the Velocity Hedgehog of a config's robot with the parameters
-// of its feasibility/hedgehog plugin entry. JSON keys: samples, cells, filled, seconds (+ details).
+// of its proposing feasibility plugin entry (feasibility/hedgehog). JSON keys: samples, cells, filled, seconds (+ details).
 // `throwkit hedgehog export --config C --format json|csv [--output F]`: one row per cell with
 // z (m), phi and gamma (rad), v_max (m/s), q (rad, joint 1 at 0 = the sampled frame) and the size
 // of the cell's Pareto set.
@@ -15,6 +15,8 @@
 #include "command.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
+#include "throwkit/feasibility.hpp"
+#include "throwkit/registry.hpp"
 #include "throwkit/robot_model.hpp"
 #include "throwkit/yaml_reader.hpp"
 #include "throwkit_hedgehog/hedgehog.hpp"
@@ -41,13 +43,21 @@ struct HhLoaded {
   double seconds = 0;
 };
 
+// The config's feasibility entry whose plugin proposes candidates (the velocity hedgehog's
+// matcher: its parameters are the hedgehog's), by the plugin's declared capabilities; the last
+// such entry, null when none.
+const PluginSpec* proposing_spec(const Config& config) {
+  const PluginSpec* spec = nullptr;
+  for (const auto& s : config.feasibility)
+    if (PluginRegistry::instance().create<FeasibilityChecker>(s.alias)->capabilities().proposes) spec = &s;
+  return spec;
+}
+
 HhLoaded load(const HhOptions& o, bool progress) {
   HhLoaded l;
   l.config = load_config(o.config);
   l.robot = load_robot_model(l.config.robot_urdf, l.config.robot_limits, l.config.tool_link);
-  const PluginSpec* spec = nullptr;
-  for (const auto& s : l.config.feasibility)
-    if (s.alias == "feasibility/hedgehog") spec = &s;
+  const PluginSpec* spec = proposing_spec(l.config);
   if (spec) {
     YamlReader y = plugin_params(*spec, l.config.file);
     l.params = hedgehog::read_hedgehog_params(y);

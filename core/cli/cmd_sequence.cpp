@@ -1,12 +1,13 @@
-// `throwkit sequence`: pick-and-throw with the pneumatic tool (throwkit/sequence.hpp). Exit 0 with
-// a feasible sequence, 2 infeasible (the reason names the pose), 1 malformed input.
+// `throwkit sequence`: pick-and-throw with the pneumatic tool (the application: core/apps/sequence,
+// throwkit_apps/sequence.hpp). Exit 0 with a feasible sequence, 2 infeasible (the reason names the
+// pose), 1 malformed input.
 #include <cstdio>
 #include <fstream>
 
 #include "command.hpp"
 #include "throwkit/config.hpp"
-#include "throwkit/sequence.hpp"
 #include "throwkit/setup.hpp"
+#include "throwkit_apps/sequence.hpp"
 
 namespace throwkit::cli {
 namespace {

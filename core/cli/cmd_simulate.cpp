@@ -1,13 +1,13 @@
 // `throwkit simulate`: plan one throw, then execute it in the simulator (the config's
-// plugins.simulator, default sim/mujoco) over seeded perturbed trials. Exit 0 when the plan was
-// simulated (whatever the success rate), 2 infeasible, 1 malformed input.
+// plugins.simulator, else the first simulator plugin loaded) over seeded perturbed trials. Exit 0
+// when the plan was simulated (whatever the success rate), 2 infeasible, 1 malformed input.
 #include <cmath>
 
 #include "command.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/planner.hpp"
-#include "throwkit/registry.hpp"
-#include "throwkit/sim_trials.hpp"
+#include "throwkit/setup.hpp"
+#include "throwkit_apps/sim_trials.hpp"
 
 namespace throwkit::cli {
 namespace {
@@ -37,11 +37,7 @@ CommandRegistration reg_simulate(45, [](CLI::App& app) {
     const Eigen::Vector3d target = target_or_default(a->target, cfg);
     const Eigen::VectorXd start = parse_state(a->state);
     auto setup = make_setup(cfg, SetupOptions{.progress = !a->json});
-    std::shared_ptr<Simulator> sim = setup->simulator;
-    if (!sim) {
-      sim = PluginRegistry::instance().create<Simulator>("sim/mujoco");
-      sim->configure(setup->ctx, YamlReader(YAML::Node(), cfg.file, "plugins.simulator.params"));
-    }
+    const std::shared_ptr<const Simulator> sim = experiments::simulator_for(*setup);
     Planner planner(*setup, load_planner_options(cfg));
     ThrowPlan plan = planner.plan(planner.make_query(target, start));
     if (!plan.feasible) {
@@ -49,10 +45,10 @@ CommandRegistration reg_simulate(45, [](CLI::App& app) {
       std::cerr << "throwkit: infeasible: " << plan.reason << "\n";
       throw Exit{kExitInfeasible};
     }
-    PerturbationModel model = PerturbationModel::for_plan(plan, setup->object.release_delay_min,
-                                                          setup->object.release_delay_max);
+    experiments::PerturbationModel model = experiments::PerturbationModel::for_plan(
+        plan, setup->object.release_delay_min, setup->object.release_delay_max);
     model.enabled = !a->nominal;
-    TrialSummary s = run_trials(*sim, plan, model, a->trials, a->seed, !a->json);
+    experiments::TrialSummary s = experiments::run_trials(*sim, plan, model, a->trials, a->seed, !a->json);
     if (a->json) {
       nlohmann::json j = {{"trials", s.trials},
                           {"successes", s.successes},

@@ -174,6 +174,21 @@ std::vector<std::string> PluginRegistry::aliases(const std::string& kind) const 
 
 const std::vector<std::string>& PluginRegistry::errors() const { return impl_->errors; }
 
+std::string PluginRegistry::first_implementing(const std::string& iface) const {
+  const std::vector<PluginInfo> all = plugins();  // alias order
+  for (const auto& p : all)
+    if (std::find(p.interfaces.begin(), p.interfaces.end(), iface) != p.interfaces.end() &&
+        kKindInterface.count(p.kind) && kKindInterface.at(p.kind) == iface)
+      return p.alias;
+  std::string loaded;
+  for (const auto& p : all) loaded += (loaded.empty() ? "" : ", ") + p.alias;
+  std::string msg = "no loaded plugin implements " + iface + " (loaded plugins: " +
+                    (loaded.empty() ? std::string("none") : loaded) + ")";
+  if (!errors().empty()) msg += "; " + std::to_string(errors().size()) + " libraries failed to load (see `throwkit plugins`)";
+  msg += "; set THROWKIT_PLUGIN_PATH to add plugin folders";
+  throw Error(msg);
+}
+
 std::shared_ptr<Plugin> PluginRegistry::create_raw(const std::string& alias,
                                                    const std::string& iface) const {
   const std::string kind = kind_of(alias);

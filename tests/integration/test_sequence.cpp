@@ -1,4 +1,4 @@
-// `throwkit sequence` (throwkit/sequence.hpp): the example poses file gives a feasible pick-and-throw
+// `throwkit sequence` (throwkit_apps/sequence.hpp): the example poses file gives a feasible pick-and-throw
 // sequence; every step passes the verifier and an independent FCL distance check at 2 ms samples
 // (built here from the robot's collision primitives, not the planner's checker); steps are
 // continuous and at rest where they meet; valve commands are in order; malformed poses files are
@@ -19,9 +19,9 @@
 #include "throwkit/error.hpp"
 #include "throwkit/pneumatic.hpp"
 #include "throwkit/robot_model.hpp"
-#include "throwkit/sequence.hpp"
 #include "throwkit/setup.hpp"
 #include "throwkit/verifier.hpp"
+#include "throwkit_apps/sequence.hpp"
 
 namespace fs = std::filesystem;
 using namespace throwkit;

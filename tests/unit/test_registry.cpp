@@ -1,4 +1,5 @@
-// Plugin registry: loading, aliases, unknown aliases, API-version mismatch, CLI listing.
+// Plugin registry: loading, aliases, unknown aliases, the first plugin of an interface,
+// API-version mismatch, CLI listing.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -8,6 +9,7 @@
 #include "throwkit/error.hpp"
 #include "throwkit/flight_model.hpp"
 #include "throwkit/registry.hpp"
+#include "throwkit/simulator.hpp"
 #include "throwkit/trajectory.hpp"
 
 using namespace throwkit;
@@ -50,6 +52,23 @@ TEST(Registry, UnknownAliasListsAvailableOfThatKind) {
     std::string m = e.what();
     EXPECT_NE(m.find("unknown flight plugin 'flight/nope'"), std::string::npos) << m;
     EXPECT_NE(m.find("flight/test_vacuum"), std::string::npos) << m;
+  }
+}
+
+TEST(Registry, FirstPluginOfAnInterfaceIsFoundByTheInterface) {
+  PluginRegistry reg;
+  reg.load_library(kDir + "/libthrowkit_test_flight.so");
+  auto f = reg.create_first<FlightModel>();
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->alias(), "flight/test_vacuum");
+  try {
+    reg.create_first<Simulator>();
+    FAIL() << "expected an error: no simulator is loaded";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("throwkit::Simulator"), std::string::npos) << m;
+    EXPECT_NE(m.find("flight/test_vacuum"), std::string::npos) << m;  // what is loaded
+    EXPECT_NE(m.find("THROWKIT_PLUGIN_PATH"), std::string::npos) << m;
   }
 }
 

@@ -1,7 +1,8 @@
-# throwkit_sequence: the pick-and-throw sequence (throwkit/sequence.hpp). A separate static library
-# because it needs OMPL and the FCL checker of plugins/feasibility_fcl (throwkit_fcl, which itself
-# links throwkit_core); OMPL headers stay in sequence.cpp.
-add_library(throwkit_sequence STATIC sequence.cpp)
+# throwkit_sequence: the pick-and-throw sequence (include/throwkit_apps/sequence.hpp) on the core
+# library, OMPL and the FCL checker exported by plugins/feasibility_fcl (throwkit_fcl); OMPL and
+# FCL headers stay in src/.
+add_library(throwkit_sequence STATIC src/sequence.cpp)
+target_include_directories(throwkit_sequence PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(throwkit_sequence PUBLIC throwkit_core PRIVATE throwkit_fcl ${OMPL_LIBRARIES})
 target_include_directories(throwkit_sequence SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_compile_options(throwkit_sequence PRIVATE ${THROWKIT_WARNINGS})

@@ -2,7 +2,12 @@
 // Plugin registry on ignition-plugin. Loads every shared library found on THROWKIT_PLUGIN_PATH
 // (colon-separated folders or .so files) and in the build and install plugin folders, refuses
 // libraries built against another throwkit plugin API version, and instantiates plugins by alias
-// ("flight/gravity"). Kinds are the alias prefixes: flight, feasibility, trajectory, effector, sim.
+// ("flight/gravity"). Kinds are the alias prefixes: flight, feasibility, trajectory, effector, sim;
+// each kind is one interface. Code that needs "a plugin that can do X" asks for the interface
+// (create_first) and reads the instance's capabilities(), never the alias text.
+//
+// Thread-safety: loading and instantiating lock the registry, so several threads may create
+// plugins at once; errors() must not be read while another thread loads libraries.
 #include <memory>
 #include <string>
 #include <vector>
@@ -52,11 +57,20 @@ class PluginRegistry {
     return p;
   }
 
+  /// Instantiates the first loaded plugin implementing interface T (in alias order), e.g. the
+  /// simulator to use when a config names none. No such plugin: an error naming the interface
+  /// and listing every loaded plugin.
+  template <class T>
+  std::shared_ptr<T> create_first() const {
+    return create<T>(first_implementing(interface_name<T>()));
+  }
+
   template <class T>
   static const char* interface_name();
 
  private:
   std::shared_ptr<Plugin> create_raw(const std::string& alias, const std::string& iface) const;
+  std::string first_implementing(const std::string& iface) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -1,7 +1,7 @@
-// Pick-and-throw sequence with the pneumatic hand-tool (see throwkit/sequence.hpp): poses file,
+// Pick-and-throw sequence with the pneumatic hand-tool (see throwkit_apps/sequence.hpp): poses file,
 // 6-D IK, OMPL RRTConnect + simplification against the feasibility/fcl scene, rest-to-rest
 // jerk-limited timing through the waypoints, verifier and FCL along the timed trajectory.
-#include "throwkit/sequence.hpp"
+#include "throwkit_apps/sequence.hpp"
 
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>

@@ -12,7 +12,11 @@
 // timed by the config's trajectory generator rest-to-rest through the path's waypoints, then
 // checked: the verifier (every limit, torque with the payload) and FCL along the timed trajectory.
 //
-// Implemented in core/sequence/ (library throwkit_sequence: OMPL and FCL stay out of this header).
+// Library throwkit_sequence (core/apps/sequence): OMPL and FCL stay out of this header.
+//
+// Thread-safety: OMPL's random generator is process-wide and seeded by the first plan_sequence()
+// call (with that call's planning.seed), so results are reproducible when one sequence is planned
+// at a time; a SequenceScene is used by one thread at a time.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <map>

@@ -1,14 +1,20 @@
 #pragma once
-// Seeded simulation trials of one plan: the perturbation model of the experiments (issue 8:
-// opening delay within the object's window, box pose error ~1 cm, object mass +-10 %, drag
-// +-20 %) and the statistics the harness and `throwkit simulate` report.
+// Seeded simulation trials of one plan: the perturbation model of the experiments (opening delay
+// within the object's window, box position error sigma 1 cm per horizontal axis, object mass
+// +-10 %, drag +-20 %), the statistics `bench table1` and `throwkit simulate` report, and the
+// simulator an experiment runs.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "throwkit/simulator.hpp"
 
 namespace throwkit {
+struct Setup;
+}
+
+namespace throwkit::experiments {
 
 struct PerturbationModel {
   bool enabled = true;           ///< false: every trial is the nominal one
@@ -20,6 +26,7 @@ struct PerturbationModel {
   /// The delay window of a plan's command (its delay_min/max when set, else the given defaults).
   static PerturbationModel for_plan(const ThrowPlan& plan, double default_min, double default_max);
   /// Trial `index` of the run seeded with `seed` (independent of how many trials run before it).
+  /// Throws throwkit::Error when the bounds are invalid (delay_min > delay_max, mass_rel >= 1, ...).
   SimPerturbation sample(std::uint64_t seed, int index) const;
 };
 
@@ -37,8 +44,14 @@ struct TrialSummary {
   std::vector<TrialResult> results;
 };
 
-/// Runs `trials` seeded trials of `plan` (progress bar on stderr when `progress`).
+/// Runs `trials` seeded trials of `plan` (progress bar on stderr when `progress`). Throws
+/// throwkit::Error when trials < 1 or the model's bounds are invalid.
 TrialSummary run_trials(const Simulator& sim, const ThrowPlan& plan, const PerturbationModel& model,
                         int trials, std::uint64_t seed, bool progress);
 
-}  // namespace throwkit
+/// The setup's simulator (the config's plugins.simulator) or, when the config names none, the
+/// first loaded simulator plugin, configured with empty parameters. Throws throwkit::Error when
+/// no simulator plugin is loaded (the message lists the loaded plugins).
+std::shared_ptr<const Simulator> simulator_for(const Setup& setup);
+
+}  // namespace throwkit::experiments

@@ -1,4 +1,4 @@
-#include "throwkit/sim_trials.hpp"
+#include "throwkit_apps/sim_trials.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,10 @@
 
 #include "throwkit/error.hpp"
 #include "throwkit/progress.hpp"
+#include "throwkit/registry.hpp"
+#include "throwkit/setup.hpp"
 
-namespace throwkit {
+namespace throwkit::experiments {
 
 PerturbationModel PerturbationModel::for_plan(const ThrowPlan& plan, double default_min,
                                               double default_max) {
@@ -75,4 +77,11 @@ TrialSummary run_trials(const Simulator& sim, const ThrowPlan& plan, const Pertu
   return s;
 }
 
-}  // namespace throwkit
+std::shared_ptr<const Simulator> simulator_for(const Setup& setup) {
+  if (setup.simulator) return setup.simulator;
+  auto sim = PluginRegistry::instance().create_first<Simulator>();
+  sim->configure(setup.ctx, YamlReader(YAML::Node(), setup.config.file, "plugins.simulator.params"));
+  return sim;
+}
+
+}  // namespace throwkit::experiments

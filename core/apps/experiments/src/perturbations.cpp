@@ -1,0 +1,193 @@
+// The cost of each perturbation (see perturbations.hpp).
+#include "throwkit_apps/perturbations.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "throwkit/config.hpp"
+#include "throwkit/error.hpp"
+#include "throwkit/planner.hpp"
+#include "throwkit/progress.hpp"
+#include "throwkit/registry.hpp"
+#include "throwkit/setup.hpp"
+#include "throwkit_apps/experiment_range.hpp"
+#include "throwkit_apps/sim_trials.hpp"
+
+namespace throwkit::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fmt(double v, int prec) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(prec) << v;
+  return o.str();
+}
+
+void finish_stats(PerturbationStats& s) {
+  if (s.errors.empty()) return;
+  double sum = 0, sq = 0;
+  for (double e : s.errors) sum += e;
+  s.mean = sum / s.errors.size();
+  for (double e : s.errors) sq += (e - s.mean) * (e - s.mean);
+  s.std = s.errors.size() > 1 ? std::sqrt(sq / (s.errors.size() - 1)) : 0.0;
+  s.max = *std::max_element(s.errors.begin(), s.errors.end());
+}
+
+// One feasible plan thrown once per row, each row with its part of the shared draw.
+void throw_rows(const Simulator& sim, const ThrowPlan& plan, const SimPerturbation& drawn, PerturbationsResult& res) {
+  for (std::size_t r = 0; r < perturbation_rows().size(); ++r) {
+    const PerturbationRow& row = perturbation_rows()[r];
+    SimPerturbation p;  // defaults: nominal delay, no offset, unit scales
+    if (row.delay) p.release_delay = drawn.release_delay;
+    if (row.box) p.box_offset = drawn.box_offset;
+    if (row.mass) p.mass_scale = drawn.mass_scale;
+    if (row.drag) p.drag_scale = drawn.drag_scale;
+    SimOutcome o;
+    try {
+      o = sim.simulate(plan, p);
+    } catch (const Error& e) {
+      o.ok = false;
+      o.reason = e.what();
+    }
+    PerturbationStats& s = res.rows[r];
+    ++s.thrown;
+    if (!o.ok) {
+      ++s.unstable;
+      continue;
+    }
+    s.errors.push_back(o.landing_error);
+    if (o.in_box) ++s.in_box;
+  }
+}
+
+std::string svg(const PerturbationsResult& c) {
+  const auto& rows = perturbation_rows();
+  const int W = 560, rowh = 34, pad = 150, H = 60 + rowh * static_cast<int>(rows.size());
+  double vmax = 0.01;
+  for (const auto& s : c.rows)
+    if (std::isfinite(s.max)) vmax = std::max(vmax, s.max * 100);
+  const double scale = (W - pad - 30) / vmax;
+  std::ostringstream o;
+  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
+    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n"
+    << "<text x='10' y='18' font-weight='bold'>" << c.stem << ": landing error per perturbation (cm; bar = mean, "
+    << "tick = max)</text>\n";
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const PerturbationStats& s = c.rows[r];
+    const double y = 36 + rowh * r;
+    o << "<text x='10' y='" << y + 16 << "'>" << rows[r].name << " (" << s.in_box << "/" << s.thrown << ")</text>\n";
+    if (std::isfinite(s.mean))
+      o << "<rect x='" << pad << "' y='" << y + 4 << "' width='" << s.mean * 100 * scale << "' height='18' fill='#4a7'/>\n"
+        << "<line x1='" << pad + s.max * 100 * scale << "' x2='" << pad + s.max * 100 * scale << "' y1='" << y
+        << "' y2='" << y + 26 << "' stroke='#c33' stroke-width='2'/>\n"
+        << "<text x='" << pad + s.mean * 100 * scale + 4 << "' y='" << y + 18 << "'>" << fmt(s.mean * 100, 2)
+        << "</text>\n";
+  }
+  o << "</svg>\n";
+  return o.str();
+}
+
+void write_file(const fs::path& p, const std::string& text) {
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw Error("bench perturbations: cannot write " + tmp.string() + " (check --out and its permissions)");
+    f << text;
+    if (!f) throw Error("bench perturbations: writing " + tmp.string() + " failed");
+  }
+  fs::rename(tmp, p);
+}
+
+// The JSON of one config and its markdown table rows.
+nlohmann::json config_json(const PerturbationsResult& c, std::ostringstream& md) {
+  const auto& rows = perturbation_rows();
+  nlohmann::json jc = {{"config", c.file}, {"targets", c.targets}, {"feasible", c.feasible},
+                       {"rows", nlohmann::json::array()}};
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const PerturbationStats& s = c.rows[r];
+    jc["rows"].push_back({{"perturbation", rows[r].name}, {"thrown", s.thrown}, {"in_box", s.in_box},
+                          {"unstable", s.unstable},
+                          {"success_rate", s.thrown ? nlohmann::json(double(s.in_box) / s.thrown) : nullptr},
+                          {"landing_error_mean", num(s.mean)}, {"landing_error_std", num(s.std)},
+                          {"landing_error_max", num(s.max)}, {"landing_errors", s.errors}});
+    md << "| " << c.stem << " | " << rows[r].name << " | " << s.thrown << " | " << s.in_box << " ("
+       << (s.thrown ? fmt(100.0 * s.in_box / s.thrown, 1) : "n/a") << " %) | " << s.unstable << " | "
+       << fmt(s.mean * 100, 2) << " ± " << fmt(s.std * 100, 2) << " | " << fmt(s.max * 100, 2) << " |\n";
+  }
+  md << "| " << c.stem << " | (" << c.feasible << " of " << c.targets << " targets feasible) | | | | | |\n";
+  return jc;
+}
+
+}  // namespace
+
+const std::vector<PerturbationRow>& perturbation_rows() {
+  static const std::vector<PerturbationRow> r = {{"nominal", false, false, false, false},
+                                                 {"opening delay", true, false, false, false},
+                                                 {"box pose", false, true, false, false},
+                                                 {"mass", false, false, true, false},
+                                                 {"drag", false, false, false, true},
+                                                 {"all", true, true, true, true}};
+  return r;
+}
+
+PerturbationsResult run_perturbations_config(const std::string& file, const PerturbationsOptions& o) {
+  PerturbationsResult res;
+  Config cfg = load_config(file);
+  res.file = file;
+  res.stem = fs::path(file).stem().string();
+  // The effector's declared capabilities (an unconfigured instance: cheap, before the setup).
+  if (PluginRegistry::instance().create<EndEffector>(cfg.effector.alias)->capabilities().static_release)
+    throw Error(file + ": bench perturbations draws finger-throw targets over the D4.5 experiment range; "
+                       "use bench table1 --nominal for the pneumatic configs");
+  auto setup = make_setup(cfg, SetupOptions{.progress = o.progress});
+  const std::shared_ptr<const Simulator> sim = simulator_for(*setup);
+  Planner planner(*setup, load_planner_options(cfg));
+  res.targets = o.targets;
+  res.rows.assign(perturbation_rows().size(), PerturbationStats{});
+  const ExperimentRange range;
+  Progress bar("perturbations " + res.stem, static_cast<std::size_t>(o.targets), o.progress);
+  for (int i = 0; i < o.targets; ++i) {
+    const Eigen::Vector3d target = indexed_target(range, o.seed, i).position;  // bench table1's target i
+    ThrowPlan plan = planner.plan(planner.make_query(target));
+    bar.add();
+    if (!plan.feasible) continue;
+    ++res.feasible;
+    const PerturbationModel full =
+        PerturbationModel::for_plan(plan, setup->object.release_delay_min, setup->object.release_delay_max);
+    throw_rows(*sim, plan, full.sample(o.seed, i), res);
+  }
+  bar.finish();
+  for (auto& s : res.rows) finish_stats(s);
+  return res;
+}
+
+nlohmann::json write_perturbations(const fs::path& out, const std::vector<PerturbationsResult>& results,
+                                   const PerturbationsOptions& o, std::string* markdown) {
+  nlohmann::json j = {{"command", "throwkit bench perturbations"},
+                      {"targets_per_config", o.targets},
+                      {"seed", o.seed},
+                      {"configs", nlohmann::json::array()}};
+  std::ostringstream md;
+  md << "# Cost of each perturbation\n\n`throwkit bench perturbations --targets " << o.targets << " --seed " << o.seed
+     << "`. The targets are the first " << o.targets
+     << " of `throwkit bench table1` with the same seed; each feasible one is planned once and thrown once per "
+        "row with only that perturbation (the draw shared by the rows). Landing error: horizontal distance of "
+        "the crossing of the opening plane from the true box centre.\n\n"
+     << "| config | perturbation | thrown | in box | unstable | landing error mean ± std (cm) | max (cm) |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const auto& c : results) {
+    j["configs"].push_back(config_json(c, md));
+    write_file(out / (c.stem + "_perturbations.svg"), svg(c));
+  }
+  write_file(out / "perturbations.json", j.dump(2) + "\n");
+  write_file(out / "perturbations.md", md.str());
+  if (markdown) *markdown = md.str();
+  return j;
+}
+
+}  // namespace throwkit::experiments
