@@ -9,15 +9,14 @@
 //   bench_fcl --planned [--config C] [--targets N] [--seed S] [--reps R]
 //   --only-checker: time (a) alone (for profiling; no comparison)
 //     The planner's own trajectories: the same N (default 200) targets as `throwkit bench plan`
-//     (std::mt19937(seed), r in [0.6, 1.3] m, azimuth in [-pi, pi], height in [-0.3, -0.05] m,
-//     drawn r, azimuth, height), planned with the config's planner; every feasible plan's
-//     trajectory is checked as the plugin checks it (check_trajectory with the plan's target
-//     box and the config's box depth, the plugin's params from the config).
+//     (experiment_range.hpp, TargetStream(seed)), planned with the config's planner; every
+//     feasible plan's trajectory is checked as the plugin checks it (check_trajectory with the
+//     plan's target box and the config's box depth, the plugin's params from the config).
 //
 // Each figure is the median over R repetitions per trajectory, then median and p99 over the
 // trajectories, for
 //   (a) the checker (fcl_check::CollisionChecker),
-//   (b) the previous scheduled checker (fcl_check::v1, the reference path), and
+//   (b) the reference checker fcl_check::v1 (tests/reference/fcl_v1), and
 //   (c) every sample checked: check_configuration() at every grid sample of the same step
 //       (surface and self only, no box: the every-sample reference of test_fcl),
 // with the ratios against (a) from the same run, the samples evaluated per trajectory, and a
@@ -36,14 +35,15 @@
 #include <string>
 #include <vector>
 
+#include "reference/fcl_v1/collision_checker_v1.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/planner.hpp"
 #include "throwkit/registry.hpp"
 #include "throwkit/setup.hpp"
 #include "throwkit/trajectory.hpp"
 #include "throwkit/yaml_reader.hpp"
+#include "throwkit_apps/experiment_range.hpp"
 #include "throwkit_fcl/collision_checker.hpp"
-#include "throwkit_fcl/collision_checker_v1.hpp"
 
 using namespace throwkit;
 
@@ -210,12 +210,10 @@ int main(int argc, char** argv) {
     if (planned) {
       PlannerOptions opt = load_planner_options(cfg);
       Planner planner(*s, opt);
-      std::mt19937 rng(seed);
-      std::uniform_real_distribution<double> dist(0.6, 1.3), height(-0.3, -0.05), az(-M_PI, M_PI);
+      experiments::TargetStream stream(seed);
       int feasible = 0;
       for (int i = 0; i < targets; ++i) {
-        const double r = dist(rng), th = az(rng);
-        const Eigen::Vector3d t(r * std::cos(th), r * std::sin(th), height(rng));
+        const Eigen::Vector3d t = stream.next_position();
         ThrowPlan pl = planner.plan(planner.make_query(t));
         if (!pl.feasible) continue;
         ++feasible;

@@ -5,18 +5,19 @@
 //   bench_hedgehog [--samples N] [--repeats R] [--lp-samples M] [--reference FILE]
 //
 // Matching (proposals) per query instead, with a config's robot, BRT and cached hedgehog (default
-// builder parameters), over the plan bench's D4.5 experiment range (0.6-1.3 m from the base,
-// -0.3 to -0.05 m, any azimuth; 200 seeded targets): thread CPU time of the lazy table form (the
-// plugin's default), the table form in table order (MatcherParams::lazy = false, the form before
-// the lazy one) and the per-query form (match_direct, one pass), median and p99, ratios in the
-// same run; and whether lazy and table order agree bit for bit.
+// builder parameters), over the plan bench's targets (the first 200 of experiment_range.hpp's
+// TargetStream with seed 1): thread CPU time of match() ("lazy": the fixed base's best-first
+// search, what the plugin runs), the reference that evaluates every table entry in table order
+// (reference::match_table_order) and the per-query reference (reference::match_direct, one pass),
+// median and p99, ratios in the same run; and whether match() and table order agree bit for bit.
 //
 //   bench_hedgehog --match configs/panda_ball.yaml [--repeats R] [--lazy-only]
-//   (--lazy-only: the default form alone, e.g. under a profiler)
+//   (--lazy-only: match() alone, e.g. under a profiler)
 //
 // Dump (for bit-for-bit comparisons of matcher versions): every field of every candidate (hex
-// floats) and the no-candidate reason, lazy and table-order forms, for the 200 plan-bench targets
-// and 300 seeded targets outside the experiment range (many infeasible), 16 and 64 candidates.
+// floats) and the no-candidate reason, match() ("lazy 1") and the table-order reference
+// ("lazy 0"), for the 200 plan-bench targets and 300 seeded targets outside the experiment range
+// (many infeasible), 16 and 64 candidates.
 //
 //   bench_hedgehog --dump configs/panda_ball.yaml out.txt
 #include <glpk.h>
@@ -34,11 +35,13 @@
 #include <ctime>
 #include <random>
 
+#include "reference/matcher/matcher_reference.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/flight_model.hpp"
 #include "throwkit/robot_model.hpp"
 #include "throwkit/setup.hpp"
+#include "throwkit_apps/experiment_range.hpp"
 #include "throwkit_hedgehog/hedgehog.hpp"
 #include "throwkit_hedgehog/matcher.hpp"
 #include "throwkit_hedgehog/zonotope.hpp"
@@ -115,16 +118,14 @@ int bench_match(const std::string& config, int repeats, bool lazy_only) {
   const RobotModel& m = setup->robot;
   if (!setup->brt) throw Error("bench_hedgehog --match " + config + ": the config builds no BRT");
   auto hh = build_or_load_hedgehog(m, HedgehogParams{}, setup->config.cache_dir, true);
-  MatcherParams lazy, ordered;
-  ordered.lazy = false;
-  auto table = prepare_match(*hh, m, lazy, setup->brt.get());
-  std::mt19937 rng(1);  // the plan bench's targets
-  std::uniform_real_distribution<double> dist(0.6, 1.3), height(-0.3, -0.05), az(-M_PI, M_PI);
+  const MatcherParams mp;
+  auto table = prepare_match(*hh, m, mp, setup->brt.get());
+  MatchWorkspace ws;
+  experiments::TargetStream targets(1);  // the plan bench's targets
   std::vector<ThrowQuery> queries;
   for (int i = 0; i < 200; ++i) {
-    const double r = dist(rng), th = az(rng);
     ThrowQuery q;
-    q.box.center = Eigen::Vector3d(r * std::cos(th), r * std::sin(th), height(rng));
+    q.box.center = targets.next_position();
     q.current = JointState::zeros(m.total_dof());
     queries.push_back(q);
   }
@@ -134,7 +135,7 @@ int bench_match(const std::string& config, int repeats, bool lazy_only) {
     for (int rep = 0; rep < repeats; ++rep)
       for (const ThrowQuery& q : queries) {
         double t0 = thread_cpu_ms();
-        ProposalResult a = match(*hh, *table, m, *setup->flight, setup->brt.get(), lazy, q, "bench");
+        ProposalResult a = match(*hh, *table, m, *setup->flight, setup->brt.get(), mp, q, "bench", ws);
         t_lazy.push_back(thread_cpu_ms() - t0);
         with_candidates += !a.candidates.empty();
       }
@@ -145,9 +146,9 @@ int bench_match(const std::string& config, int repeats, bool lazy_only) {
   for (int rep = 0; rep < repeats; ++rep)
     for (const ThrowQuery& q : queries) {  // interleaved: the forms see the same machine load
       double t0 = thread_cpu_ms();
-      ProposalResult a = match(*hh, *table, m, *setup->flight, setup->brt.get(), lazy, q, "bench");
+      ProposalResult a = match(*hh, *table, m, *setup->flight, setup->brt.get(), mp, q, "bench", ws);
       double t1 = thread_cpu_ms();
-      ProposalResult b = match(*hh, *table, m, *setup->flight, setup->brt.get(), ordered, q, "bench");
+      ProposalResult b = reference::match_table_order(*hh, *table, m, *setup->flight, setup->brt.get(), mp, q, "bench");
       double t2 = thread_cpu_ms();
       t_lazy.push_back(t1 - t0);
       t_ordered.push_back(t2 - t1);
@@ -155,7 +156,7 @@ int bench_match(const std::string& config, int repeats, bool lazy_only) {
         differ += !same_bits(a, b);
         with_candidates += !a.candidates.empty();
         const double t3 = thread_cpu_ms();
-        match_direct(*hh, m, *setup->flight, setup->brt.get(), lazy, q, "bench");
+        reference::match_direct(*hh, m, *setup->flight, setup->brt.get(), mp, q, "bench");
         t_direct.push_back(thread_cpu_ms() - t3);
       }
     }
@@ -185,31 +186,30 @@ int dump_match(const std::string& config, const std::string& file) {
   if (!f) throw Error("bench_hedgehog --dump: cannot write " + file);
   std::vector<Eigen::Vector3d> targets;
   {
-    std::mt19937 rng(1);  // the plan bench's targets
-    std::uniform_real_distribution<double> dist(0.6, 1.3), height(-0.3, -0.05), az(-M_PI, M_PI);
-    for (int i = 0; i < 200; ++i) {
-      const double r = dist(rng), th = az(rng);
-      targets.emplace_back(r * std::cos(th), r * std::sin(th), height(rng));
-    }
+    experiments::TargetStream plan_bench(1);  // the plan bench's targets
+    for (int i = 0; i < 200; ++i) targets.push_back(plan_bench.next_position());
     std::mt19937 rng2(2);  // wider: near the base, far away, high and low (many infeasible)
-    std::uniform_real_distribution<double> fdist(0.0, 3.5), fheight(-1.2, 1.2);
+    std::uniform_real_distribution<double> fdist(0.0, 3.5), fheight(-1.2, 1.2), az(-M_PI, M_PI);
     for (int i = 0; i < 300; ++i) {
       const double r = fdist(rng2), th = az(rng2);
       targets.emplace_back(r * std::cos(th), r * std::sin(th), fheight(rng2));
     }
   }
+  MatchWorkspace ws;
   long ncand = 0, nempty = 0;
   for (int nc : {16, 64})
     for (int lazy_form = 1; lazy_form >= 0; --lazy_form) {
       MatcherParams mp;
       mp.max_candidates = nc;
-      mp.lazy = lazy_form == 1;
       auto table = prepare_match(*hh, m, mp, setup->brt.get());
       for (std::size_t i = 0; i < targets.size(); ++i) {
         ThrowQuery q;
         q.box.center = targets[i];
         q.current = JointState::zeros(m.total_dof());
-        const ProposalResult r = match(*hh, *table, m, *setup->flight, setup->brt.get(), mp, q, "dump");
+        const ProposalResult r =
+            lazy_form == 1
+                ? match(*hh, *table, m, *setup->flight, setup->brt.get(), mp, q, "dump", ws)
+                : reference::match_table_order(*hh, *table, m, *setup->flight, setup->brt.get(), mp, q, "dump");
         std::fprintf(f, "target %zu nc %d lazy %d (%a %a %a): %zu candidates; reason: %s\n", i, nc, lazy_form,
                      targets[i].x(), targets[i].y(), targets[i].z(), r.candidates.size(), r.reason.c_str());
         ncand += static_cast<long>(r.candidates.size());

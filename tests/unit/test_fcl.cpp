@@ -13,6 +13,7 @@
 #include <random>
 #include <sstream>
 
+#include "reference/fcl_v1/collision_checker_v1.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/feasibility.hpp"
 #include "throwkit/object_model.hpp"
@@ -20,8 +21,8 @@
 #include "throwkit/robot_model.hpp"
 #include "throwkit/setup.hpp"
 #include "throwkit/trajectory.hpp"
+#include "throwkit_apps/experiment_range.hpp"
 #include "throwkit_fcl/collision_checker.hpp"
-#include "throwkit_fcl/collision_checker_v1.hpp"
 
 using namespace throwkit;
 using fcl_check::CollisionChecker;
@@ -682,7 +683,7 @@ TEST(FclChecker, PairAndWorldRateBoundsHoldForRandomVelocities) {
   EXPECT_GT(worst, 0.3);
 }
 
-// The checker against the previous scheduled checker (fcl_check::v1, kept as a reference path):
+// The checker against the reference checker fcl_check::v1 (tests/reference/fcl_v1):
 // the same verdict, time, distance, link, obstacle, reason text and step on random motions,
 // with and without a target box in the experiment range.
 TEST(FclChecker, SweepResultsAreIdenticalToThePreviousChecker) {
@@ -727,8 +728,9 @@ TEST(FclChecker, SweepResultsAreIdenticalToThePreviousChecker) {
       forward_kinematics(s.robot, ws, res.trajectory.state_at(u(rng) * res.trajectory.duration()).q);
       box.center = ws.tool.translation() + Eigen::Vector3d(0.4 * (u(rng) - 0.5), 0.4 * (u(rng) - 0.5), 0.2 * u(rng));
     } else {
-      const double r = 0.6 + 0.7 * u(rng);
-      box.center = Eigen::Vector3d(r * std::cos(th), r * std::sin(th), -0.3 + 0.25 * u(rng));
+      const experiments::ExperimentRange range;
+      const double r = range.distance_at(u(rng));
+      box.center = Eigen::Vector3d(r * std::cos(th), r * std::sin(th), range.height_at(u(rng)));
     }
     const CollisionChecker& ck = it % 3 ? ck_cfg : ck_all;
     const fcl_check::v1::CollisionChecker& ck1 = it % 3 ? ck1_cfg : ck1_all;

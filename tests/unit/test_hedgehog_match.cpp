@@ -1,6 +1,7 @@
-// The matcher's precomputed table (prepare_match) against the per-query form (match_direct),
-// which does forward kinematics, the gripper rule, the Jacobian and the zonotope support at the
-// joint-1-rotated configuration for every visited entry. Same candidates in the same order, and
+// The matcher's precomputed table (prepare_match, match) against the per-query reference form
+// (reference::match_direct, tests/reference/matcher), which does forward kinematics, the gripper
+// rule, the Jacobian and the zonotope support at the joint-1-rotated configuration for every
+// visited entry. Same candidates in the same order, and
 // every candidate independently closed: J_v(q) q_dot = v with FK recomputed here, |q_dot| within
 // limits, and the release flown forward by this file's own gravity model reaching the box height
 // at the box centre's distance.
@@ -9,8 +10,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "reference/matcher/matcher_reference.hpp"
 #include "throwkit/flight_model.hpp"
 #include "throwkit/robot_model.hpp"
+#include "throwkit_apps/experiment_range.hpp"
 #include "throwkit_hedgehog/hedgehog.hpp"
 #include "throwkit_hedgehog/matcher.hpp"
 
@@ -55,9 +58,10 @@ TEST(HedgehogMatch, TableEqualsPerQueryForm) {
   RobotWorkspace ws(m);
   Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, m.dof());
   int total = 0;
-  // Fixed grid over the D4.5 experiment range (0.6-1.3 m, -0.3 to -0.05 m, any direction).
-  for (double r : {0.6, 0.9, 1.3})
-    for (double z : {-0.3, -0.05})
+  // Fixed grid over the D4.5 experiment range (its bounds and the middle distance, any direction).
+  const experiments::ExperimentRange R;
+  for (double r : {R.distance_min, 0.9, R.distance_max})
+    for (double z : {R.height_min, R.height_max})
       for (double az : {-2.5, -0.7, 0.4, 1.9}) {
         ThrowQuery q;
         q.box.center = Eigen::Vector3d(r * std::cos(az), r * std::sin(az), z);
@@ -66,7 +70,7 @@ TEST(HedgehogMatch, TableEqualsPerQueryForm) {
         SCOPED_TRACE("target r=" + std::to_string(r) + " z=" + std::to_string(z) +
                      " az=" + std::to_string(az));
         ProposalResult a = match(*hh, *table, m, flight, nullptr, mp, q, "t");
-        ProposalResult b = match_direct(*hh, m, flight, nullptr, mp, q, "t");
+        ProposalResult b = reference::match_direct(*hh, m, flight, nullptr, mp, q, "t");
         ASSERT_EQ(a.candidates.size(), b.candidates.size()) << a.reason << " | " << b.reason;
         EXPECT_EQ(a.reason.empty(), b.reason.empty());  // tallies may be attributed in another order
         for (size_t i = 0; i < a.candidates.size(); ++i) {

@@ -7,12 +7,12 @@
 //    sets the bound to +inf where it is 0);
 //  - the table form with speed bounds (prepare_match with the BRT) returns the same candidates and
 //    the same reason as the table form without them, and the same candidates as the per-query
-//    form (match_direct, full required_speed, no bounds);
-//  - the lazy fixed-base form (MatcherParams::lazy, the default: exact aim and BRT look-up only for
-//    entries whose margin bound can still make the hand-over, best-first) returns bit for bit the
-//    candidates (q, qd, release, landing, margin, order, count) and the reason of the form that
-//    evaluates every entry in table order (lazy = false), over 200 seeded targets in the D4.5
-//    experiment range and 60 outside it, with 16 and 64 candidates, with and without the BRT.
+//    reference form (reference::match_direct, full required_speed, no bounds);
+//  - match()'s fixed-base search (exact aim and BRT look-up only for entries whose margin bound
+//    can still make the hand-over, best-first) returns bit for bit the candidates (q, qd, release,
+//    landing, margin, order, count) and the reason of the reference that evaluates every entry in
+//    table order (reference::match_table_order), over 200 seeded targets in the D4.5 experiment
+//    range and 60 outside it, with 16 and 64 candidates, with and without the BRT.
 // Failing inputs are printed.
 #include <gtest/gtest.h>
 
@@ -21,7 +21,9 @@
 #include <random>
 
 #include "brt_test_util.hpp"
+#include "reference/matcher/matcher_reference.hpp"
 #include "throwkit/robot_model.hpp"
+#include "throwkit_apps/experiment_range.hpp"
 #include "throwkit_hedgehog/hedgehog.hpp"
 #include "throwkit_hedgehog/matcher.hpp"
 
@@ -167,7 +169,7 @@ TEST(HedgehogMatchBrt, BoundsChangeNothing) {
     SCOPED_TRACE("target r=" + std::to_string(r) + " z=" + std::to_string(z) + " az=" + std::to_string(th));
     ProposalResult fast = match(*hh, *bounded, m, flight, b.brt.get(), mp, q, "t");
     ProposalResult slow = match(*hh, *plain, m, flight, b.brt.get(), mp, q, "t");
-    ProposalResult direct = match_direct(*hh, m, flight, b.brt.get(), mp, q, "t");
+    ProposalResult direct = reference::match_direct(*hh, m, flight, b.brt.get(), mp, q, "t");
     EXPECT_EQ(fast.reason, slow.reason);
     ASSERT_EQ(fast.candidates.size(), slow.candidates.size());
     ASSERT_EQ(fast.candidates.size(), direct.candidates.size()) << fast.reason << " | " << direct.reason;
@@ -215,14 +217,16 @@ TEST(HedgehogMatchBrt, LazyEqualsExactOrder) {
   auto hh = Hedgehog::build(m, P);
   const auto& b = gravity_brt();
   const FlightModel& flight = *b.fx->flight;
-  MatcherParams lazy, exact;
-  exact.lazy = false;
-  auto table = prepare_match(*hh, m, lazy, b.brt.get());
+  MatcherParams mp;
+  auto table = prepare_match(*hh, m, mp, b.brt.get());
   ASSERT_FALSE(table->usable.empty());
   std::mt19937 rng(5);
-  std::uniform_real_distribution<double> dist(0.6, 1.3), height(-0.3, -0.05), az(-M_PI, M_PI);
+  const experiments::ExperimentRange R;
+  std::uniform_real_distribution<double> dist(R.distance_min, R.distance_max), height(R.height_min, R.height_max),
+      az(-M_PI, M_PI);
   std::uniform_real_distribution<double> far_dist(0.0, 3.5), far_height(-1.2, 1.2);
   int total = 0, empty = 0;
+  MatchWorkspace ws;  // reused across the targets: a warm workspace must not change a result
   for (int i = 0; i < 260; ++i) {
     const bool in_range = i < 200;
     const double r = in_range ? dist(rng) : far_dist(rng), z = in_range ? height(rng) : far_height(rng);
@@ -231,14 +235,14 @@ TEST(HedgehogMatchBrt, LazyEqualsExactOrder) {
     q.box.center = Eigen::Vector3d(r * std::cos(th), r * std::sin(th), z);
     q.current = JointState::zeros(m.total_dof());
     const int nc = i % 3 == 2 ? 64 : 16;
-    lazy.max_candidates = exact.max_candidates = nc;
+    mp.max_candidates = nc;
     // every 13th target also without the BRT (the flight model alone finds the speeds)
     const Brt* brt = i % 13 == 0 ? nullptr : b.brt.get();
     SCOPED_TRACE("target " + std::to_string(i) + ": r=" + std::to_string(r) + " z=" + std::to_string(z) +
                  " az=" + std::to_string(th) + " max_candidates=" + std::to_string(nc) +
                  (brt ? "" : " no BRT"));
-    const ProposalResult a = match(*hh, *table, m, flight, brt, lazy, q, "t");
-    const ProposalResult c = match(*hh, *table, m, flight, brt, exact, q, "t");
+    const ProposalResult a = match(*hh, *table, m, flight, brt, mp, q, "t", ws);
+    const ProposalResult c = reference::match_table_order(*hh, *table, m, flight, brt, mp, q, "t");
     expect_same_bits(a, c);
     if (HasFailure()) {
       std::printf("first failing target %d: (%.17g, %.17g, %.17g)\n", i, q.box.center.x(), q.box.center.y(),

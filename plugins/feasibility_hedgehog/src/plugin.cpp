@@ -7,9 +7,13 @@
 //   gamma_range_deg: [20, 70]   gamma_step_deg: 5
 //   cartesian_cap: true     reach_bin: 0.1     threads: 0
 //   min_speed_margin: 0.1   max_candidates: 16 gripper_rule: true    palm_z: -0.02   # matcher
-//   shoot_tolerance: 1e-6   max_base_travel: 3.0   precompute: true   # false: per-query baseline
-//   lazy: true              # false: every table entry looked up exactly, in table order (the
-//                           # reference of the lazy best-first form; same candidates)
+//   shoot_tolerance: 1e-6   max_base_travel: 3.0
+//
+// Thread-safety: after configure(), propose() may be called from several threads at once: the
+// hedgehog and the match table are immutable, and each call takes a match workspace from the
+// instance's pool (one is allocated per concurrent caller, then reused).
+#include <mutex>
+
 #include "throwkit/feasibility.hpp"
 #include "throwkit/flight_model.hpp"
 #include "throwkit/plugin.hpp"
@@ -38,14 +42,27 @@ class HedgehogFeasibility : public FeasibilityChecker {
     brt_ = ctx.brt;
     hh_ = build_or_load_hedgehog(*robot_, hp, ctx.cache_dir, ctx.progress);
     // per-entry data and the BRT speed bounds, once
-    if (mp_.precompute) table_ = prepare_match(*hh_, *robot_, mp_, brt_.get());
+    table_ = prepare_match(*hh_, *robot_, mp_, brt_.get());
   }
   const Hedgehog& hedgehog() const { return *hh_; }
 
  private:
   ProposalResult do_propose(const ThrowQuery& query) const override {
-    if (!table_) return match_direct(*hh_, *robot_, *flight_, brt_.get(), mp_, query, alias());
-    return match(*hh_, *table_, *robot_, *flight_, brt_.get(), mp_, query, alias());
+    std::unique_ptr<MatchWorkspace> ws = take_workspace();
+    ProposalResult r = match(*hh_, *table_, *robot_, *flight_, brt_.get(), mp_, query, alias(), *ws);
+    return_workspace(std::move(ws));
+    return r;
+  }
+  std::unique_ptr<MatchWorkspace> take_workspace() const {
+    std::lock_guard<std::mutex> lock(pool_mu_);
+    if (pool_.empty()) return std::make_unique<MatchWorkspace>();
+    std::unique_ptr<MatchWorkspace> ws = std::move(pool_.back());
+    pool_.pop_back();
+    return ws;
+  }
+  void return_workspace(std::unique_ptr<MatchWorkspace> ws) const {
+    std::lock_guard<std::mutex> lock(pool_mu_);
+    pool_.push_back(std::move(ws));
   }
   const RobotModel* robot_ = nullptr;
   std::shared_ptr<const FlightModel> flight_;
@@ -53,6 +70,8 @@ class HedgehogFeasibility : public FeasibilityChecker {
   std::shared_ptr<const Hedgehog> hh_;
   std::shared_ptr<const MatchTable> table_;
   MatcherParams mp_;
+  mutable std::mutex pool_mu_;                                // guards pool_
+  mutable std::vector<std::unique_ptr<MatchWorkspace>> pool_;  // idle workspaces
 };
 
 }  // namespace throwkit::hedgehog

@@ -40,14 +40,10 @@ struct MatcherParams {
   double palm_z = -0.02;          ///< [palm_z] reject if the unit velocity in the tool frame has z below
   double shoot_tolerance = 1e-6;  ///< [shoot_tolerance] landing distance tolerance of the speed refinement (m)
   double max_base_travel = 3.0;   ///< [max_base_travel] mobile base: largest base translation (m)
-  bool precompute = true;         ///< [precompute] per-entry table at configure time (false: per query, the baseline)
-  /// [lazy] table form, fixed base: exact aim and BRT look-up only for entries whose speed-margin
-  /// upper bound (speed minus the BRT speed lower bound) can still reach the candidates handed
-  /// over, best bound first. false: every entry exactly, in table order (the reference the lazy
-  /// order is tested against; same candidates and reason).
-  bool lazy = true;
 };
 
+/// Reads the keys above (bracketed names) from the plugin's params, leaving the others to the
+/// caller's finish(). Throws throwkit::Error naming the key for a value out of range.
 MatcherParams read_matcher_params(const YamlReader& reader);
 
 /// Query-independent part of the match, computed once per (hedgehog, robot, params). Joint 1
@@ -90,26 +86,46 @@ struct MatchTable {
   std::vector<Usable> usable;
 };
 
-/// Builds the table (one forward kinematics + Jacobian + zonotope support per entry).
+/// Builds the table (one forward kinematics + Jacobian + zonotope support per entry). The table
+/// is immutable: several threads may match with it at once.
 std::shared_ptr<const MatchTable> prepare_match(const Hedgehog& hh, const RobotModel& model,
                                                 const MatcherParams& params);
 /// The same plus the speed lower bounds from `brt` (null: none). The BRT must outlive the table.
 std::shared_ptr<const MatchTable> prepare_match(const Hedgehog& hh, const RobotModel& model,
                                                 const MatcherParams& params, const Brt* brt);
 
-/// Proposes candidates with a table from prepare_match (same hh, model and params).
+/// Scratch memory of match() (the fixed base's scan and heap, the mobile base's accepted
+/// entries), reused across queries: with a warm workspace match() allocates only the candidates.
+/// It carries nothing from one call to the next; one workspace per thread.
+class MatchWorkspace {
+ public:
+  MatchWorkspace();
+  ~MatchWorkspace();
+  MatchWorkspace(const MatchWorkspace&) = delete;
+  MatchWorkspace& operator=(const MatchWorkspace&) = delete;
+  struct Buffers;  ///< defined in matcher.cpp
+  Buffers& buffers() { return *b_; }
+
+ private:
+  std::unique_ptr<Buffers> b_;
+};
+
+/// Proposes at most params.max_candidates candidates for the query's box, best speed margin first
+/// (ties: cell, then entry), with a table from prepare_match (same hh, model and params). `brt`
+/// may be null (then the flight model alone finds the speed). No candidate: an empty list and a
+/// reason with the rejection counts. Fixed base: best-first over upper bounds of the margin, so
+/// that only the entries that can still make the list get the exact aim and BRT look-up; mobile
+/// base: every entry with its least-travel base shift, then the closes in margin order.
+/// Throws throwkit::Error when the table was prepared for another hedgehog or robot, or when
+/// joint 1 does not rotate about the vertical base axis.
+/// Thread-safety: hh, table, model, flight and brt are only read; concurrent calls need distinct
+/// workspaces.
+ProposalResult match(const Hedgehog& hh, const MatchTable& table, const RobotModel& model,
+                     const FlightModel& flight, const Brt* brt, const MatcherParams& params,
+                     const ThrowQuery& query, const std::string& source, MatchWorkspace& workspace);
+/// The same with a workspace of its own (allocates on every call).
 ProposalResult match(const Hedgehog& hh, const MatchTable& table, const RobotModel& model,
                      const FlightModel& flight, const Brt* brt, const MatcherParams& params,
                      const ThrowQuery& query, const std::string& source);
-
-/// Proposes candidates. `brt` may be null (then the flight model alone finds the speed).
-/// Does the per-entry work at the rotated configuration on every query (the form before
-/// MatchTable; the reference the table form is tested against, and the bench baseline).
-ProposalResult match(const Hedgehog& hh, const RobotModel& model, const FlightModel& flight,
-                     const Brt* brt, const MatcherParams& params, const ThrowQuery& query,
-                     const std::string& source);
-ProposalResult match_direct(const Hedgehog& hh, const RobotModel& model, const FlightModel& flight,
-                            const Brt* brt, const MatcherParams& params, const ThrowQuery& query,
-                            const std::string& source);
 
 }  // namespace throwkit::hedgehog

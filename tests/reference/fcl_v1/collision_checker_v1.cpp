@@ -2,7 +2,7 @@
 // rework of collision_checker.cpp (commit bcef81e), kept unchanged as a reference path: test_fcl
 // and bench_fcl compare the current checker's results against it, trajectory by trajectory.
 // Not used by the plugin. (Params::load lives in collision_checker.cpp.)
-#include "throwkit_fcl/collision_checker_v1.hpp"
+#include "reference/fcl_v1/collision_checker_v1.hpp"
 
 #include <fcl/fcl.h>
 

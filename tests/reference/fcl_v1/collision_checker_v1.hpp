@@ -1,7 +1,9 @@
 #pragma once
-// The scheduled FCL checker as of commit bcef81e (before the due-list / axis-distance rework),
-// kept as a reference path for test_fcl and bench_fcl: same Params, same Result, same public
-// API as fcl_check::CollisionChecker (collision_checker.hpp), and the plugin does not use it.
+// Reference for the FCL checker (throwkit_fcl/collision_checker.hpp): a scheduled checker with
+// the same Params, Result and public API, whose whole Result but `samples` the shipped checker
+// must reproduce (test_fcl FclChecker.SweepResultsAreIdenticalToThePreviousChecker, bench_fcl).
+// It is the shipped checker of commit bcef81e, before its due-list and axis-distance schedule.
+// Library throwkit_reference_fcl_v1 (tests and benchmarks only).
 #include "throwkit_fcl/collision_checker.hpp"
 
 namespace throwkit::fcl_check::v1 {
