@@ -367,6 +367,8 @@ struct CollisionChecker::Impl {
     Eigen::Vector3d shift = Eigen::Vector3d::Zero();
   };
 
+  struct Sweep;  // one pass of CollisionChecker::sweep(), defined below
+
   Impl(const RobotModel& m, const ObjectModel* o, const Environment& e, const Params& prm)
       : model(m), object(o), env(e), p(prm) {}
 
@@ -581,13 +583,22 @@ struct CollisionChecker::Impl {
                const Eigen::Vector3d& shift, RobotWorkspace& ws, Poses& P, Schedule* S = nullptr) const {
     begin_poses(ws, q_arm, shift, P);
     const fcl::Transform3d Ts = surface_tf(shift);
-    const int n = static_cast<int>(prims.size());
     const double inf = std::numeric_limits<double>::infinity();
     if (S && !holding && object_group >= 0) {  // the object's tests are over after release
       S->surf[static_cast<size_t>(object_group)] = inf;
       for (size_t k = 0; k < group_pairs.size(); ++k)
         if (group_pairs[k].ga == object_group || group_pairs[k].gb == object_group) S->pair[k] = inf;
     }
+    Result r = check_surface(holding, t, Ts, P, S);
+    if (!r.ok || !p.check_self) return r;
+    return check_self(holding, t, P, S);
+  }
+
+  // check()'s surface stage: every primitive checked against the mounting surface, group sphere
+  // first (P posed; schedule S as in check()).
+  Result check_surface(bool holding, double t, const fcl::Transform3d& Ts, Poses& P, Schedule* S) const {
+    const int n = static_cast<int>(prims.size());
+    const double inf = std::numeric_limits<double>::infinity();
     std::vector<signed char>& near = P.near;
     near.assign(groups.size(), -1);
     // The base's motion (a horizontal shift of every primitive) changes a distance to the
@@ -653,68 +664,72 @@ struct CollisionChecker::Impl {
           for (int i : group_members[g]) due = std::min(due, S->psurf[static_cast<size_t>(i)]);
           S->surf[g] = due;
         }
-    if (p.check_self) {
-      for (size_t gk = 0; gk < group_pairs.size(); ++gk) {
-        const GroupPair& gp = group_pairs[gk];
-        if ((gp.ga == object_group || gp.gb == object_group) && !holding) continue;
-        if (S && S->pair[gk] > t) {
-          if (S->pair[gk] <= t + kRefreshSteps * S->step) {  // due soon: lengthen now if it can be
-            const double slack = (P.gc[static_cast<size_t>(gp.ga)] - P.gc[static_cast<size_t>(gp.gb)]).norm() -
-                                 (groups[static_cast<size_t>(gp.ga)].radius + groups[static_cast<size_t>(gp.gb)].radius + margin);
-            if (slack > 0) S->pair[gk] = std::max(S->pair[gk], resume_pair(*S, t, slack, gp));
-          }
-          continue;
+    return {};
+  }
+
+  // check()'s self stage: robot primitives against each other and the robot's base, group pair
+  // spheres first (P posed; schedule S as in check()).
+  Result check_self(bool holding, double t, Poses& P, Schedule* S) const {
+    for (size_t gk = 0; gk < group_pairs.size(); ++gk) {
+      const GroupPair& gp = group_pairs[gk];
+      if ((gp.ga == object_group || gp.gb == object_group) && !holding) continue;
+      if (S && S->pair[gk] > t) {
+        if (S->pair[gk] <= t + kRefreshSteps * S->step) {  // due soon: lengthen now if it can be
+          const double slack = (P.gc[static_cast<size_t>(gp.ga)] - P.gc[static_cast<size_t>(gp.gb)]).norm() -
+                               (groups[static_cast<size_t>(gp.ga)].radius + groups[static_cast<size_t>(gp.gb)].radius + margin);
+          if (slack > 0) S->pair[gk] = std::max(S->pair[gk], resume_pair(*S, t, slack, gp));
         }
-        const double slack = (P.gc[static_cast<size_t>(gp.ga)] - P.gc[static_cast<size_t>(gp.gb)]).norm() -
-                             (groups[static_cast<size_t>(gp.ga)].radius + groups[static_cast<size_t>(gp.gb)].radius + margin);
-        if (slack > 0) {
-          if (S) S->pair[gk] = resume_pair(*S, t, slack, gp);
-          continue;
-        }
-        for (size_t k = gp.begin; k < gp.end; ++k) {
-          const auto [a, b] = self_pairs[k];
-          if (S) {
-            if (S->pp[k] > t) {
-              if (S->pp[k] <= t + kRefreshSteps * S->step) {  // due soon: lengthen by the sphere test if it can be
-                const double ps = (pose(P, a).translation() - pose(P, b).translation()).norm() -
-                                  (prims[static_cast<size_t>(a)].bound_r + prims[static_cast<size_t>(b)].bound_r + margin);
-                if (ps > 0) S->pp[k] = std::max(S->pp[k], resume_prims(*S, t, ps, k, false));
-              }
-              continue;
-            }
-            const double ps = (pose(P, a).translation() - pose(P, b).translation()).norm() -
-                              (prims[static_cast<size_t>(a)].bound_r + prims[static_cast<size_t>(b)].bound_r + margin);
-            if (ps > 0) {  // the sphere test rejects (as pair_hit's would)
-              double r = resume_prims(*S, t, ps, k, false);
-              // Close call: the shapes' own distance may buy more time than their spheres'.
-              if (r < t + 8 * S->step) r = std::max(r, resume_prims(*S, t, shape_gap(a, b, P), k, true));
-              S->pp[k] = r;
-              continue;
-            }
-            S->pp[k] = t;
-          }
-          if (!pair_hit(a, b, P)) {
-            if (S) {
-              const double gap = shape_gap(a, b, P);
-              if (gap > 0) S->pp[k] = resume_prims(*S, t, gap, k, true);
+        continue;
+      }
+      const double slack = (P.gc[static_cast<size_t>(gp.ga)] - P.gc[static_cast<size_t>(gp.gb)]).norm() -
+                           (groups[static_cast<size_t>(gp.ga)].radius + groups[static_cast<size_t>(gp.gb)].radius + margin);
+      if (slack > 0) {
+        if (S) S->pair[gk] = resume_pair(*S, t, slack, gp);
+        continue;
+      }
+      for (size_t k = gp.begin; k < gp.end; ++k) {
+        const auto [a, b] = self_pairs[k];
+        if (S) {
+          if (S->pp[k] > t) {
+            if (S->pp[k] <= t + kRefreshSteps * S->step) {  // due soon: lengthen by the sphere test if it can be
+              const double ps = (pose(P, a).translation() - pose(P, b).translation()).norm() -
+                                (prims[static_cast<size_t>(a)].bound_r + prims[static_cast<size_t>(b)].bound_r + margin);
+              if (ps > 0) S->pp[k] = std::max(S->pp[k], resume_prims(*S, t, ps, k, false));
             }
             continue;
           }
-          const Prim& A = prims[static_cast<size_t>(a)];
-          const Prim& B = prims[static_cast<size_t>(b)];
-          Result r;
-          r.ok = false;
-          r.time = t;
-          r.distance = signed_distance(A.geom.get(), to_fcl(pose(P, a)), B.geom.get(), to_fcl(pose(P, b)));
-          r.link = A.link;
-          r.obstacle = B.pose_body < 0 ? "robot base link '" + B.link + "'" : label(b);
-          r.reason = label(a) + " comes within " + fmt(r.distance) + " m of " + r.obstacle +
-                     " at t = " + fmt(t) + " s (self-collision margin " + fmt(margin) + " m)";
-          return r;
+          const double ps = (pose(P, a).translation() - pose(P, b).translation()).norm() -
+                            (prims[static_cast<size_t>(a)].bound_r + prims[static_cast<size_t>(b)].bound_r + margin);
+          if (ps > 0) {  // the sphere test rejects (as pair_hit's would)
+            double r = resume_prims(*S, t, ps, k, false);
+            // Close call: the shapes' own distance may buy more time than their spheres'.
+            if (r < t + 8 * S->step) r = std::max(r, resume_prims(*S, t, shape_gap(a, b, P), k, true));
+            S->pp[k] = r;
+            continue;
+          }
+          S->pp[k] = t;
         }
-        // the group pair is due again when its first primitive pair is
-        if (S) S->pair[gk] = min_of(S->pp.data() + gp.begin, gp.end - gp.begin);
+        if (!pair_hit(a, b, P)) {
+          if (S) {
+            const double gap = shape_gap(a, b, P);
+            if (gap > 0) S->pp[k] = resume_prims(*S, t, gap, k, true);
+          }
+          continue;
+        }
+        const Prim& A = prims[static_cast<size_t>(a)];
+        const Prim& B = prims[static_cast<size_t>(b)];
+        Result r;
+        r.ok = false;
+        r.time = t;
+        r.distance = signed_distance(A.geom.get(), to_fcl(pose(P, a)), B.geom.get(), to_fcl(pose(P, b)));
+        r.link = A.link;
+        r.obstacle = B.pose_body < 0 ? "robot base link '" + B.link + "'" : label(b);
+        r.reason = label(a) + " comes within " + fmt(r.distance) + " m of " + r.obstacle +
+                   " at t = " + fmt(t) + " s (self-collision margin " + fmt(margin) + " m)";
+        return r;
       }
+      // the group pair is due again when its first primitive pair is
+      if (S) S->pair[gk] = min_of(S->pp.data() + gp.begin, gp.end - gp.begin);
     }
     return {};
   }
@@ -1013,26 +1028,49 @@ Result CollisionChecker::check_trajectory_box(const Trajectory& traj, const Targ
   return sweep(traj, false, &box, depth);
 }
 
-Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetBox* box, double depth) const {
-  const RobotModel& m = impl_->model;
-  if (traj.dofs() != m.total_dof())
-    throw Error("feasibility/fcl: trajectory has " + std::to_string(traj.dofs()) +
-                " DoFs; robot '" + m.name + "' has " + std::to_string(m.total_dof()) +
-                (m.base.present ? " (7 arm joints + base x, y)" : ""));
-  if (!(traj.duration() >= 0) || !std::isfinite(traj.duration()))
-    throw Error("feasibility/fcl: trajectory duration must be finite and >= 0");
-  const BoxParts parts = box ? box_parts(*box, depth, impl_->p.rim_thickness, impl_->c) : BoxParts{};
-  const double dt = sampling_step(traj);
-  const double T_end = traj.duration(), t_rel = traj.target_time();
-  const int n = traj.dofs(), na = m.dof();
+// One sampled pass of CollisionChecker::sweep(): the schedule of group tests, the configuration
+// buffers and the grid walk, in named stages (the schedule's set-up, the box test of one sample,
+// one sample, the walk over the grid).
+struct CollisionChecker::Impl::Sweep {
+  const Impl& I;
+  const RobotModel& m;
+  const Trajectory& traj;
+  const bool scene;
+  const TargetBox* box;
+  const BoxParts parts;
+  const double dt, T_end, t_rel;
+  const int n, na;
+  const size_t G;  // groups
+  Schedule S;
+  Eigen::VectorXd q, qd, qdd, q0;
+  RobotWorkspace ws;
+  Poses P;
+  const bool obj;
+  const long steps;
+  int count = 0;
+  // Robot links (and the object while held) against the box parts, at the poses in P; a
+  // group's sphere clear of a part clears all its members.
+  std::vector<unsigned char> group_parts;  // bit k: may touch part k
+  std::vector<int> hint;  // segment cursors: the grid is increasing
+  double next_due = 0;    // no group test can fail before this time: samples before it are skipped
+  static constexpr size_t kP = BoxParts::kParts;
+  static constexpr double inf = std::numeric_limits<double>::infinity();
+
+  Sweep(const Impl& impl, const Trajectory& tr, bool scene_, const TargetBox* box_, double depth, double step)
+      : I(impl), m(impl.model), traj(tr), scene(scene_), box(box_),
+        parts(box_ ? box_parts(*box_, depth, impl.p.rim_thickness, impl.c) : BoxParts{}), dt(step),
+        T_end(tr.duration()), t_rel(tr.target_time()), n(tr.dofs()), na(impl.model.dof()), G(impl.groups.size()),
+        q(n), qd(n), qdd(n), q0(n), ws(impl.model), obj(impl.object_prim >= 0),
+        steps(static_cast<long>(std::ceil(T_end / dt - 1e-9))), group_parts(impl.groups.size()),
+        hint(static_cast<size_t>(n), 0) {
+    init_schedule();
+    traj.sample(0.0, q0, qd, qdd);
+  }
+
   // The schedule of group tests (see Impl::Schedule): speed bounds from the exact per-DoF speed
   // maxima of the segments in each window; tests that never apply start at infinity.
-  const double inf = std::numeric_limits<double>::infinity();
-  const size_t G = impl_->groups.size();
-  Impl::Schedule S;
-  {
+  void init_schedule() {
     S.step = dt;
-    // windowed speed bounds (see Schedule)
     const long K = std::max(1L, static_cast<long>(std::ceil(T_end / S.window)));
     S.qd_w.setZero(K, na + 1);
     Eigen::VectorXd col = Eigen::VectorXd::Zero(K);
@@ -1047,42 +1085,33 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
       window_maxima(traj.segments(na + 1), S.window, K, by);
       for (long w = 0; w < K; ++w) S.qd_w(w, na) = std::hypot(bx[w], by[w]);
     }
-    S.pp.assign(impl_->self_pairs.size(), 0.0);
+    S.pp.assign(I.self_pairs.size(), 0.0);
     S.surf.assign(G, inf);
     if (scene)
-      for (size_t i = 0; i < impl_->prims.size(); ++i)
-        if (impl_->prims[i].surface) S.surf[static_cast<size_t>(impl_->group_of[i])] = 0.0;
-    S.pair.assign(impl_->group_pairs.size(), scene && impl_->p.check_self ? 0.0 : inf);
+      for (size_t i = 0; i < I.prims.size(); ++i)
+        if (I.prims[i].surface) S.surf[static_cast<size_t>(I.group_of[i])] = 0.0;
+    S.pair.assign(I.group_pairs.size(), scene && I.p.check_self ? 0.0 : inf);
     S.box.assign(G * BoxParts::kParts, box ? 0.0 : inf);
-    S.psurf.assign(impl_->prims.size(), 0.0);
-    S.pbox.assign(impl_->prims.size() * BoxParts::kParts, box ? 0.0 : inf);
+    S.psurf.assign(I.prims.size(), 0.0);
+    S.pbox.assign(I.prims.size() * BoxParts::kParts, box ? 0.0 : inf);
   }
-  Eigen::VectorXd q(n), qd(n), qdd(n), q0(n);
-  traj.sample(0.0, q0, qd, qdd);
-  RobotWorkspace ws(m);
-  Impl::Poses P;
-  const bool obj = impl_->object_prim >= 0;
-  const long steps = static_cast<long>(std::ceil(T_end / dt - 1e-9));
-  int count = 0;
-  bool release_done = !(t_rel > 0 && t_rel < T_end);  // exact release sample, if interior
-  // Robot links (and the object while held) against the box parts, at the poses in P; a
-  // group's sphere clear of a part clears all its members.
-  std::vector<unsigned char> group_parts(impl_->groups.size());  // bit k: may touch part k
+
   // Each part also as its box (inflated by the clearance): a sphere clear of it by more than
   // FCL's tolerance cannot collide with it, which schedules tests whose spheres overlap the
   // part's bounding sphere (walls and floor are flat: their spheres are loose).
-  auto obb_slack = [&](const Eigen::Vector3d& x, double radius, int k) {
+  double obb_slack(const Eigen::Vector3d& x, double radius, int k) const {
     const Eigen::Vector3d local = parts.R.transpose() * (x - parts.centre[k]);
     return (local.cwiseAbs() - parts.half[k]).cwiseMax(0.0).norm() - radius - Impl::kDistanceTolerance;
-  };
-  constexpr size_t kP = BoxParts::kParts;
-  const double horizon = Impl::kRefreshSteps * dt;
-  auto box_hit = [&](double t, bool holding) -> Result {
-    Result r;
+  }
+
+  // Group level of the box test at t: which parts each group's sphere may touch (group_parts),
+  // the others rescheduled. True when some group may touch some part.
+  bool box_groups(double t, bool holding) {
+    const double horizon = Impl::kRefreshSteps * dt;
     unsigned char any = 0;
     for (size_t g = 0; g < G; ++g) {
       unsigned char bits = 0;
-      const bool gone = static_cast<int>(g) == impl_->object_group && !holding;
+      const bool gone = static_cast<int>(g) == I.object_group && !holding;
       // When one of the group's part tests is due soon, all five are evaluated now (a test not
       // yet due only ever gets a later due time: both bounds hold), so that they come due
       // together rather than one sample each.
@@ -1091,73 +1120,89 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
         double& next = S.box[g * kP + static_cast<size_t>(k)];
         if (gone) next = inf;
         if (!soon) continue;
-        const double slack = (P.gc[g] - parts.centre[k]).norm() - (impl_->groups[g].radius + parts.rad[k]);
-        const double s2 = obb_slack(P.gc[g], impl_->groups[g].radius, k);
-        const double* wt = impl_->group_world[g].data();
+        const double slack = (P.gc[g] - parts.centre[k]).norm() - (I.groups[g].radius + parts.rad[k]);
+        const double s2 = obb_slack(P.gc[g], I.groups[g].radius, k);
+        const double* wt = I.group_world[g].data();
         if (next > t) {  // not due: only lengthen
-          if (slack > 0) next = std::max(next, impl_->resume_w(S, t, std::max(slack, s2), wt, true));
+          if (slack > 0) next = std::max(next, I.resume_w(S, t, std::max(slack, s2), wt, true));
           continue;
         }
         if (slack > 0) {
-          next = impl_->resume_w(S, t, std::max(slack, s2), wt, true);
+          next = I.resume_w(S, t, std::max(slack, s2), wt, true);
           continue;
         }
         // its members are tested below; due again when the first of them is, and not before
         // the group's sphere can reach the part's box
         bits |= 1u << k;
-        next = s2 > 0 ? impl_->resume_w(S, t, s2, wt, true) : t;
+        next = s2 > 0 ? I.resume_w(S, t, s2, wt, true) : t;
       }
       group_parts[g] = bits;
       any |= bits;
     }
-    if (!any) return r;
-    for (size_t i = 0; i < impl_->prims.size(); ++i) {
-      const auto& pr = impl_->prims[i];
-      if (static_cast<int>(i) == impl_->object_prim && !holding) continue;
-      const unsigned char bits = group_parts[static_cast<size_t>(impl_->group_of[i])];
+    return any != 0;
+  }
+
+  // Primitive level of the box test at t, for the parts box_groups() left open: FCL where the
+  // prefilters pass; the first collision as the result.
+  Result box_members(double t, bool holding) {
+    const double horizon = Impl::kRefreshSteps * dt;
+    Result r;
+    for (size_t i = 0; i < I.prims.size(); ++i) {
+      const auto& pr = I.prims[i];
+      if (static_cast<int>(i) == I.object_prim && !holding) continue;
+      const unsigned char bits = group_parts[static_cast<size_t>(I.group_of[i])];
       if (!bits) continue;
       for (int k = 0; k < BoxParts::kParts; ++k) {
         if (!(bits >> k & 1u)) continue;
         double& pn = S.pbox[i * kP + static_cast<size_t>(k)];
         if (pn > t + horizon) continue;
-        const Eigen::Isometry3d& Ti = impl_->pose(P, static_cast<int>(i));
-        const double* wt = impl_->prim_world[i].data();
+        const Eigen::Isometry3d& Ti = I.pose(P, static_cast<int>(i));
+        const double* wt = I.prim_world[i].data();
         const double s2 = obb_slack(Ti.translation(), pr.bound_r, k);
         const double ps = (Ti.translation() - parts.centre[k]).norm() - (pr.bound_r + parts.rad[k]);
         if (pn > t) {  // due soon: only lengthen
-          if (std::max(ps, s2) > 0) pn = std::max(pn, impl_->resume_w(S, t, std::max(ps, s2), wt, true));
+          if (std::max(ps, s2) > 0) pn = std::max(pn, I.resume_w(S, t, std::max(ps, s2), wt, true));
           continue;
         }
         if (ps > 0) {  // the prefilter rejects
-          pn = impl_->resume_w(S, t, std::max(ps, s2), wt, true);
+          pn = I.resume_w(S, t, std::max(ps, s2), wt, true);
           continue;
         }
         if (!collide(pr.geom.get(), to_fcl(Ti), parts.geom[k].get(), parts.tf[k])) {
-          pn = s2 > 0 ? impl_->resume_w(S, t, s2, wt, true) : t;
+          pn = s2 > 0 ? I.resume_w(S, t, s2, wt, true) : t;
           continue;
         }
         r.ok = false;
         r.time = t;
         r.link = pr.link;
         r.obstacle = std::string("target box ") + parts.name[k];
-        r.reason = impl_->label(static_cast<int>(i)) + " comes within " + fmt(impl_->c) +
-                   " m of the target box's " + parts.name[k] + " at t = " + fmt(t) + " s";
+        r.reason = I.label(static_cast<int>(i)) + " comes within " + fmt(I.c) + " m of the target box's " +
+                   parts.name[k] + " at t = " + fmt(t) + " s";
         return r;
       }
     }
+    return r;
+  }
+
+  // The box test at t: groups, then members; each open group-part test is due again when the
+  // first of its members' tests is.
+  Result box_hit(double t, bool holding) {
+    if (!box_groups(t, holding)) return Result{};
+    Result r = box_members(t, holding);
+    if (!r.ok) return r;
     for (size_t g = 0; g < G; ++g)
       for (int k = 0; k < BoxParts::kParts; ++k)
         if (group_parts[g] >> k & 1u) {
           double due = inf;
-          for (int i : impl_->group_members[g]) due = std::min(due, S.pbox[static_cast<size_t>(i) * kP + static_cast<size_t>(k)]);
+          for (int i : I.group_members[g]) due = std::min(due, S.pbox[static_cast<size_t>(i) * kP + static_cast<size_t>(k)]);
           double& next = S.box[g * kP + static_cast<size_t>(k)];
           next = std::max(next, due);
         }
     return r;
-  };
-  std::vector<int> hint(static_cast<size_t>(n), 0);  // segment cursors: the grid is increasing
-  double next_due = 0;  // no group test can fail before this time: samples before it are skipped
-  auto at = [&](double t) -> Result {
+  }
+
+  // One sample at t (skipped while nothing can fail before next_due).
+  Result at(double t) {
     if (t < next_due) return Result{};
     traj.sample_hinted(t, q, qd, qdd, hint.data());
     Eigen::Vector3d shift = Eigen::Vector3d::Zero();
@@ -1165,10 +1210,10 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
     ++count;
     const bool holding = obj && t <= t_rel;
     if (scene) {
-      Result r = impl_->check(q.head(na), holding, t, shift, ws, P, &S);  // poses P as well
+      Result r = I.check(q.head(na), holding, t, shift, ws, P, &S);  // poses P as well
       if (!r.ok) return r;
     } else {
-      impl_->begin_poses(ws, q.head(na), shift, P);
+      I.begin_poses(ws, q.head(na), shift, P);
     }
     if (box) {
       Result r = box_hit(t, holding);
@@ -1176,49 +1221,68 @@ Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetB
     }
     next_due = S.next();
     return Result{};
-  };
-  auto tk = [&](long k) { return std::min(static_cast<double>(k) * dt, T_end); };
+  }
+
+  double tk(long k) const { return std::min(static_cast<double>(k) * dt, T_end); }
   // First grid index whose time is >= x (> x when `strict`), steps + 1 if none.
-  auto first_at = [&](double x, bool strict) -> long {
+  long first_at(double x, bool strict) const {
     if (!(x <= T_end)) return steps + 1;
     long k = std::clamp(static_cast<long>(std::ceil(x / dt)), 0L, steps + 1);
     auto before = [&](long i) { return strict ? tk(i) <= x : tk(i) < x; };
     while (k > 0 && !before(k - 1)) --k;
     while (k <= steps && before(k)) ++k;
     return k;
-  };
-  const long k_rel = release_done ? steps + 1 : first_at(t_rel, true);  // first sample past the release
-  for (long k = 0; k <= steps; ++k) {
-    const double t = tk(k);
-    if (!release_done && t > t_rel) {
-      release_done = true;
-      Result r = at(t_rel);
+  }
+
+  // The walk over the grid 0, dt, ..., T_end, with the exact release instant as an extra sample
+  // when it is interior, jumping over samples before next_due.
+  Result run() {
+    bool release_done = !(t_rel > 0 && t_rel < T_end);  // exact release sample, if interior
+    const long k_rel = release_done ? steps + 1 : first_at(t_rel, true);  // first sample past the release
+    for (long k = 0; k <= steps; ++k) {
+      const double t = tk(k);
+      if (!release_done && t > t_rel) {
+        release_done = true;
+        Result r = at(t_rel);
+        if (!r.ok) {
+          r.samples = count;
+          r.step = dt;
+          return r;
+        }
+      }
+      if (t < next_due) {
+        // Nothing can fail before next_due: go on at the first sample at or after it (or the one
+        // past the release, which comes with the release sample).
+        long kn = std::max(first_at(next_due, false), k + 1);
+        if (!release_done) kn = std::min(kn, std::max(k_rel, k + 1));
+        k = kn - 1;
+        continue;
+      }
+      Result r = at(t);
       if (!r.ok) {
         r.samples = count;
         r.step = dt;
+        r.reason += " [trajectory sampled every " + fmt(1e3 * dt, 2) + " ms]";
         return r;
       }
     }
-    if (t < next_due) {
-      // Nothing can fail before next_due: go on at the first sample at or after it (or the one
-      // past the release, which comes with the release sample).
-      long kn = std::max(first_at(next_due, false), k + 1);
-      if (!release_done) kn = std::min(kn, std::max(k_rel, k + 1));
-      k = kn - 1;
-      continue;
-    }
-    Result r = at(t);
-    if (!r.ok) {
-      r.samples = count;
-      r.step = dt;
-      r.reason += " [trajectory sampled every " + fmt(1e3 * dt, 2) + " ms]";
-      return r;
-    }
+    Result ok;
+    ok.samples = count;
+    ok.step = dt;
+    return ok;
   }
-  Result ok;
-  ok.samples = count;
-  ok.step = dt;
-  return ok;
+};
+
+Result CollisionChecker::sweep(const Trajectory& traj, bool scene, const TargetBox* box, double depth) const {
+  const RobotModel& m = impl_->model;
+  if (traj.dofs() != m.total_dof())
+    throw Error("feasibility/fcl: trajectory has " + std::to_string(traj.dofs()) +
+                " DoFs; robot '" + m.name + "' has " + std::to_string(m.total_dof()) +
+                (m.base.present ? " (7 arm joints + base x, y)" : ""));
+  if (!(traj.duration() >= 0) || !std::isfinite(traj.duration()))
+    throw Error("feasibility/fcl: trajectory duration must be finite and >= 0");
+  Impl::Sweep sw(*impl_, traj, scene, box, depth, sampling_step(traj));
+  return sw.run();
 }
 
 Result CollisionChecker::check_flight(const ObjectState& release, const TargetBox& box,
