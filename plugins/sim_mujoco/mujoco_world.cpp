@@ -209,6 +209,23 @@ struct MujocoWorld::Impl {
     bool trace = false;
   };
   RunReport run(const Run& r, const SimPerturbation& p) const;
+
+  // run()'s stages.
+  struct Start {
+    Eigen::Vector3d p, v;  ///< object position and velocity at t = 0
+    Eigen::Quaterniond q;  ///< object orientation at t = 0
+  };
+  /// Robot at the trajectory's start, the object held (weld) or free, the mount's robot geoms
+  /// disabled; d forwarded.
+  Start start(mjModel* m, mjData* d, const Run& r, RunReport& rep) const;
+  /// Releases the object at the current time (weld off, pneumatic push) and records the release.
+  void release(mjModel* m, mjData* d, const Run& r, RunReport& rep) const;
+  /// Computed-torque control towards the trajectory at t (qr, qdr, qddr, a, M: scratch); the
+  /// largest arm tracking error so far in max_track.
+  void control(const mjModel* m, mjData* d, const Run& r, double t, Eigen::VectorXd& qr, Eigen::VectorXd& qdr,
+               Eigen::VectorXd& qddr, Eigen::VectorXd& a, std::vector<mjtNum>& M, double& max_track) const;
+  /// The outcome once the stepping has ended: rest, landing, in-box verdict and reason.
+  void conclude(const mjData* d, const Run& r, RunReport& rep, double max_track) const;
 };
 
 void MujocoWorld::Impl::build() {
@@ -447,7 +464,86 @@ RunReport MujocoWorld::Impl::run(const Run& r, const SimPerturbation& p) const {
   if (r.traj->dofs() != n)
     throw Error("sim/mujoco: the plan's trajectory has " + std::to_string(r.traj->dofs()) +
                 " DoFs, the robot " + std::to_string(n));
+  const Start s0 = start(m, d, r, rep);
+
   Eigen::VectorXd qr(n), qdr(n), qddr(n), a(n);
+  std::vector<mjtNum> M(static_cast<size_t>(nv) * nv);
+  const double dt = m->opt.timestep;
+  const double zc = r.box.center.z();
+  const double floor_z = floor_height(r.box);
+  const double traj_end = r.traj->duration();
+  bool released = r.free_start;
+  if (released) {
+    rep.released = true;
+    rep.release_time = 0;
+    rep.release_position = s0.p;
+    rep.release_velocity = s0.v;
+    rep.release_orientation = s0.q;
+  }
+  Eigen::Vector3d prev_p = s0.p;
+  double rest_t = 0;
+  double max_track = 0;
+  const long steps = static_cast<long>(std::ceil(r.t_max / dt));
+  for (long s = 0; s < steps; ++s) {
+    const double t = d->time;
+    if (!released && t >= r.t_release - 0.5 * dt) {
+      released = true;
+      release(m, d, r, rep);
+      prev_p = rep.release_position;
+    }
+    mj_step1(m, d);
+    control(m, d, r, t, qr, qdr, qddr, a, M, max_track);
+    mj_step2(m, d);
+    if (d->warning[mjWARN_BADQACC].number > 0 || d->time < t) {
+      out.ok = false;
+      out.reason = "MuJoCo became unstable (mjWARN_BADQACC) at t = " + num(t) +
+                   " s; try a smaller timestep or a larger contact_timeconst";
+      rep.end_time = t;
+      out.max_tracking_error = max_track;
+      return rep;
+    }
+    for (int c = 0; c < d->ncon; ++c) {
+      const int b1 = m->geom_bodyid[d->contact[c].geom1], b2 = m->geom_bodyid[d->contact[c].geom2];
+      const bool robot1 = b1 != 0 && b1 != object_body, robot2 = b2 != 0 && b2 != object_body;
+      if (robot1 != robot2) {
+        ++rep.robot_world_contacts;
+        break;
+      }
+    }
+    if (!released) continue;
+    const Eigen::Vector3d pos(d->qpos + object_qpos), vel(d->qvel + object_dof),
+        ang(d->qvel + object_dof + 3);
+    if (!pos.allFinite()) {
+      out.ok = false;
+      out.reason = "object state became non-finite at t = " + num(d->time);
+      return rep;
+    }
+    if (r.trace) rep.trace.push_back({d->time, pos, vel});
+    if (!rep.landed && prev_p.z() > zc && pos.z() <= zc) {
+      const double f = (prev_p.z() - zc) / (prev_p.z() - pos.z());
+      out.landing = prev_p + f * (pos - prev_p);
+      rep.landed = true;
+    }
+    prev_p = pos;
+    if (vel.norm() < params.rest_speed && ang.norm() < 50 * params.rest_speed)
+      rest_t += dt;
+    else
+      rest_t = 0;
+    const bool arm_done = d->time >= traj_end;
+    if (rest_t >= params.rest_duration && arm_done) {
+      rep.at_rest = true;
+      break;
+    }
+    if (pos.z() < floor_z - 1.0) break;  // fell through the floor
+    if (d->time > rep.release_time + params.settle_time && arm_done) break;
+  }
+  conclude(d, r, rep, max_track);
+  return rep;
+}
+
+MujocoWorld::Impl::Start MujocoWorld::Impl::start(mjModel* m, mjData* d, const Run& r, RunReport& rep) const {
+  const int n = static_cast<int>(ctrl_dof.size());
+  Eigen::VectorXd qr(n), qdr(n), qddr(n);
   r.traj->sample(0.0, qr, qdr, qddr);
   for (int i = 0; i < n; ++i) {
     d->qpos[ctrl_qpos[i]] = qr[i];
@@ -503,99 +599,47 @@ RunReport MujocoWorld::Impl::run(const Run& r, const SimPerturbation& p) const {
     }
   }
   mj_forward(m, d);
+  return Start{obj_p, obj_v, obj_q};
+}
 
-  std::vector<mjtNum> M(static_cast<size_t>(nv) * nv);
-  const double dt = m->opt.timestep;
+void MujocoWorld::Impl::release(mjModel* m, mjData* d, const Run& r, RunReport& rep) const {
+  const double t = d->time;
+  m->eq_active[weld] = 0;
+  rep.released = true;
+  rep.release_time = t;
+  if (r.push) {
+    const Eigen::Vector3d dv = r.push_dv_nominal * (object_mass / m->body_mass[object_body]);
+    for (int i = 0; i < 3; ++i) d->qvel[object_dof + i] += dv[i];
+  }
+  rep.release_position = Eigen::Vector3d(d->qpos + object_qpos);
+  rep.release_velocity = Eigen::Vector3d(d->qvel + object_dof);
+  rep.release_orientation = mj_quat(d->qpos + object_qpos + 3);
+}
+
+void MujocoWorld::Impl::control(const mjModel* m, mjData* d, const Run& r, double t, Eigen::VectorXd& qr,
+                                Eigen::VectorXd& qdr, Eigen::VectorXd& qddr, Eigen::VectorXd& a,
+                                std::vector<mjtNum>& M, double& max_track) const {
+  const int n = static_cast<int>(ctrl_dof.size());
+  const int nv = m->nv;
   const double kp = params.kp, kd = params.kd;
-  const double zc = r.box.center.z();
-  const double floor_z = floor_height(r.box);
   const double traj_end = r.traj->duration();
-  bool released = r.free_start;
-  if (released) {
-    rep.released = true;
-    rep.release_time = 0;
-    rep.release_position = obj_p;
-    rep.release_velocity = obj_v;
-    rep.release_orientation = obj_q;
+  r.traj->sample(t, qr, qdr, qddr);
+  for (int i = 0; i < n; ++i) {
+    const double e = qr[i] - d->qpos[ctrl_qpos[i]];
+    a[i] = qddr[i] + kp * e + kd * (qdr[i] - d->qvel[ctrl_dof[i]]);
+    if (t <= traj_end && i < robot.dof()) max_track = std::max(max_track, std::abs(e));
   }
-  Eigen::Vector3d prev_p = obj_p;
-  double rest_t = 0;
-  double max_track = 0;
-  const long steps = static_cast<long>(std::ceil(r.t_max / dt));
-  for (long s = 0; s < steps; ++s) {
-    const double t = d->time;
-    if (!released && t >= r.t_release - 0.5 * dt) {
-      m->eq_active[weld] = 0;
-      released = true;
-      rep.released = true;
-      rep.release_time = t;
-      if (r.push) {
-        const Eigen::Vector3d dv = r.push_dv_nominal * (object_mass / m->body_mass[object_body]);
-        for (int i = 0; i < 3; ++i) d->qvel[object_dof + i] += dv[i];
-      }
-      rep.release_position = Eigen::Vector3d(d->qpos + object_qpos);
-      rep.release_velocity = Eigen::Vector3d(d->qvel + object_dof);
-      rep.release_orientation = mj_quat(d->qpos + object_qpos + 3);
-      prev_p = rep.release_position;
-    }
-    mj_step1(m, d);
-    r.traj->sample(t, qr, qdr, qddr);
-    for (int i = 0; i < n; ++i) {
-      const double e = qr[i] - d->qpos[ctrl_qpos[i]];
-      a[i] = qddr[i] + kp * e + kd * (qdr[i] - d->qvel[ctrl_dof[i]]);
-      if (t <= traj_end && i < robot.dof()) max_track = std::max(max_track, std::abs(e));
-    }
-    mj_fullM(m, M.data(), d->qM);
-    for (int i = 0; i < n; ++i) {
-      double tau = d->qfrc_bias[ctrl_dof[i]];
-      const mjtNum* row = M.data() + static_cast<size_t>(ctrl_dof[i]) * nv;
-      for (int j = 0; j < n; ++j) tau += row[ctrl_dof[j]] * a[j];
-      d->ctrl[ctrl_act[i]] = tau;
-    }
-    mj_step2(m, d);
-    if (d->warning[mjWARN_BADQACC].number > 0 || d->time < t) {
-      out.ok = false;
-      out.reason = "MuJoCo became unstable (mjWARN_BADQACC) at t = " + num(t) +
-                   " s; try a smaller timestep or a larger contact_timeconst";
-      rep.end_time = t;
-      out.max_tracking_error = max_track;
-      return rep;
-    }
-    for (int c = 0; c < d->ncon; ++c) {
-      const int b1 = m->geom_bodyid[d->contact[c].geom1], b2 = m->geom_bodyid[d->contact[c].geom2];
-      const bool robot1 = b1 != 0 && b1 != object_body, robot2 = b2 != 0 && b2 != object_body;
-      if (robot1 != robot2) {
-        ++rep.robot_world_contacts;
-        break;
-      }
-    }
-    if (!released) continue;
-    const Eigen::Vector3d pos(d->qpos + object_qpos), vel(d->qvel + object_dof),
-        ang(d->qvel + object_dof + 3);
-    if (!pos.allFinite()) {
-      out.ok = false;
-      out.reason = "object state became non-finite at t = " + num(d->time);
-      return rep;
-    }
-    if (r.trace) rep.trace.push_back({d->time, pos, vel});
-    if (!rep.landed && prev_p.z() > zc && pos.z() <= zc) {
-      const double f = (prev_p.z() - zc) / (prev_p.z() - pos.z());
-      out.landing = prev_p + f * (pos - prev_p);
-      rep.landed = true;
-    }
-    prev_p = pos;
-    if (vel.norm() < params.rest_speed && ang.norm() < 50 * params.rest_speed)
-      rest_t += dt;
-    else
-      rest_t = 0;
-    const bool arm_done = d->time >= traj_end;
-    if (rest_t >= params.rest_duration && arm_done) {
-      rep.at_rest = true;
-      break;
-    }
-    if (pos.z() < floor_z - 1.0) break;  // fell through the floor
-    if (d->time > rep.release_time + params.settle_time && arm_done) break;
+  mj_fullM(m, M.data(), d->qM);
+  for (int i = 0; i < n; ++i) {
+    double tau = d->qfrc_bias[ctrl_dof[i]];
+    const mjtNum* row = M.data() + static_cast<size_t>(ctrl_dof[i]) * nv;
+    for (int j = 0; j < n; ++j) tau += row[ctrl_dof[j]] * a[j];
+    d->ctrl[ctrl_act[i]] = tau;
   }
+}
+
+void MujocoWorld::Impl::conclude(const mjData* d, const Run& r, RunReport& rep, double max_track) const {
+  SimOutcome& out = rep.outcome;
   rep.end_time = d->time;
   out.ok = true;
   out.max_tracking_error = max_track;
@@ -616,7 +660,6 @@ RunReport MujocoWorld::Impl::run(const Run& r, const SimPerturbation& p) const {
   else if (!inside)
     out.reason = "object came to rest outside the box";
   if (!rep.landed && out.reason.empty()) out.reason = "object never crossed the box opening height";
-  return rep;
 }
 
 MujocoWorld::MujocoWorld(const RobotModel& robot, const ObjectModel& object,

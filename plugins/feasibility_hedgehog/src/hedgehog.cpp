@@ -172,135 +172,148 @@ int Hedgehog::filled() const {
   return f;
 }
 
-std::shared_ptr<Hedgehog> Hedgehog::build(const RobotModel& model, const HedgehogParams& P,
-                                          Progress* progress) {
-  P.validate("hedgehog parameters");
-  const auto t0 = std::chrono::steady_clock::now();
-  const int n = model.dof();
-  if (n > kMaxGenerators) throw Error("hedgehog: robot '" + model.name + "' has too many joints");
-  const Layout L = layout_of(model);
-  const int nz = P.nz(), nphi = P.nphi(), ng = P.ngamma(), ndir = nphi * ng;
-  const int ncells = nz * ndir;
-  // Reach bins up to an upper bound of the reach (sum of link offsets).
-  double reach_bound = model.tool_offset.translation().norm();
-  for (const auto& b : model.bodies) reach_bound += b.parent_to_joint.translation().norm();
-  const int nreach = static_cast<int>(std::ceil(reach_bound / P.reach_bin)) + 1;
-  const double cap = (P.cartesian_cap && model.cartesian.max_speed > 0)
-                         ? model.cartesian.max_speed
-                         : std::numeric_limits<double>::infinity();
-  // Cell directions at azimuth 0 (3 x ndir).
-  Eigen::Matrix<double, 3, Eigen::Dynamic> U0(3, ndir);
-  for (int ip = 0; ip < nphi; ++ip)
-    for (int ig = 0; ig < ng; ++ig) U0.col(ip * ng + ig) = cell_direction(0, P.phi_at(ip), P.gamma_at(ig));
-  const Eigen::VectorXd qdmax = model.limits.qd_max;
-  const double hw = P.halfwidth();
+namespace {
 
-  auto sample_q = [&](std::uint64_t i, Eigen::VectorXd& q) {
+// What every stage of the build reads: the grid sizes, the cell directions, the joints sampled.
+struct BuildGrid {
+  const RobotModel& model;
+  const HedgehogParams& P;
+  const Layout L;
+  const int n, nz, nphi, ng, ndir, ncells;
+  int nreach = 0;   // reach bins up to an upper bound of the reach (sum of link offsets)
+  double cap = 0;   // Cartesian speed cap (m/s; inf: none)
+  double hw = 0;    // height bin half-width (m)
+  Eigen::Matrix<double, 3, Eigen::Dynamic> U0;  // cell directions at azimuth 0 (3 x ndir)
+  Eigen::VectorXd qdmax;
+
+  BuildGrid(const RobotModel& m, const HedgehogParams& p)
+      : model(m), P(p), L(layout_of(m)), n(m.dof()), nz(p.nz()), nphi(p.nphi()), ng(p.ngamma()),
+        ndir(nphi * ng), ncells(nz * ndir) {
+    double reach_bound = model.tool_offset.translation().norm();
+    for (const auto& b : model.bodies) reach_bound += b.parent_to_joint.translation().norm();
+    nreach = static_cast<int>(std::ceil(reach_bound / P.reach_bin)) + 1;
+    cap = (P.cartesian_cap && model.cartesian.max_speed > 0) ? model.cartesian.max_speed
+                                                             : std::numeric_limits<double>::infinity();
+    U0.resize(3, ndir);
+    for (int ip = 0; ip < nphi; ++ip)
+      for (int ig = 0; ig < ng; ++ig) U0.col(ip * ng + ig) = cell_direction(0, P.phi_at(ip), P.gamma_at(ig));
+    qdmax = model.limits.qd_max;
+    hw = P.halfwidth();
+  }
+
+  // Configuration of sample i (counter-based: independent of the thread layout).
+  void sample_q(std::uint64_t i, Eigen::VectorXd& q) const {
     q = L.fixed;
     for (int j : L.sampled)
       q[j] = model.limits.q_min[j] +
-             uniform01(static_cast<std::uint64_t>(P.seed), i, j) *
-                 (model.limits.q_max[j] - model.limits.q_min[j]);
-  };
+             uniform01(static_cast<std::uint64_t>(P.seed), i, j) * (model.limits.q_max[j] - model.limits.q_min[j]);
+  }
+};
 
-  int nthreads = P.threads > 0 ? P.threads : static_cast<int>(std::thread::hardware_concurrency());
-  nthreads = std::max(1, std::min(nthreads, 64));
-  const std::uint64_t N = static_cast<std::uint64_t>(P.samples);
-  std::vector<std::vector<Best>> tables(nthreads);
+// Shared by the sampling threads: the next chunk to take, and the counts for the stats.
+struct SampleCounts {
   std::atomic<std::int64_t> in_range{0}, singular{0};
   std::atomic<std::uint64_t> next{0};
-  constexpr std::uint64_t kChunk = 4096;
+};
 
-  auto worker = [&](int tid) {
-    auto& table = tables[tid];
-    table.assign(static_cast<size_t>(ncells) * nreach, Best{});
-    RobotWorkspace ws(model);
-    Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, n);
-    Eigen::VectorXd q(n);
-    Eigen::Matrix<double, 3, Eigen::Dynamic> Jv(3, n);
-    FacetSet fs;
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic> proj(FacetSet::kMaxFacets, ndir);
-    std::int64_t my_in = 0, my_sing = 0;
-    for (;;) {
-      std::uint64_t begin = next.fetch_add(kChunk);
-      if (begin >= N) break;
-      std::uint64_t end = std::min(N, begin + kChunk);
-      for (std::uint64_t i = begin; i < end; ++i) {
-        sample_q(i, q);
-        jacobian(model, ws, q, J);
-        const Eigen::Vector3d p = ws.tool.translation();
-        int lo = static_cast<int>(std::ceil((p.z() - hw - P.z_min) / P.z_step - 1e-12));
-        int hi = static_cast<int>(std::floor((p.z() + hw - P.z_min) / P.z_step + 1e-12));
-        lo = std::max(lo, 0), hi = std::min(hi, nz - 1);
-        bool any = false;
-        for (int l = lo; l <= hi; ++l) any |= std::abs(p.z() - P.z_at(l)) <= hw;
-        if (!any) continue;
-        ++my_in;
-        Jv = J.topRows<3>();
-        Eigen::Matrix3d JJt = Jv * Jv.transpose();
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-        es.computeDirect(JJt, Eigen::EigenvaluesOnly);
-        if (std::sqrt(std::max(0.0, es.eigenvalues()[0])) < P.sigma_min) {
-          ++my_sing;
-          continue;
-        }
-        fs.build(Jv, qdmax);
-        const double theta = std::atan2(p.y(), p.x());
-        const double reach = p.head<2>().norm();
-        const int rb = std::min(nreach - 1, static_cast<int>(reach / P.reach_bin));
-        // m . R_z(theta) u0 = (R_z(theta)^T m) . u0: rotate the facet normals instead.
-        Eigen::Matrix3d Rz = Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-        const int nf = static_cast<int>(fs.m.rows());
-        auto P_ = proj.topRows(nf);
-        P_.noalias() = (fs.m * Rz) * U0;
-        for (int d = 0; d < ndir; ++d) {
-          double mx = P_.col(d).cwiseAbs().maxCoeff();
-          double s_unc = mx > 0 ? 1.0 / mx : 0.0;
-          double s = std::min(s_unc, cap);
-          for (int l = lo; l <= hi; ++l) {
-            if (std::abs(p.z() - P.z_at(l)) > hw) continue;
-            Best& b = table[(static_cast<size_t>(l) * ndir + d) * nreach + rb];
-            if (s > b.speed || (s == b.speed && i < b.sample)) b = {s, s_unc, i};
-          }
+// One sampling thread: takes chunks of samples until none is left and keeps, per (height level,
+// direction, reach bin), the fastest sample (ties: the lowest sample index) in its own table.
+void sample_worker(const BuildGrid& g, std::vector<Best>& table, SampleCounts& counts, Progress* progress) {
+  const HedgehogParams& P = g.P;
+  const int n = g.n, nz = g.nz, ndir = g.ndir, nreach = g.nreach;
+  const double hw = g.hw;
+  const std::uint64_t N = static_cast<std::uint64_t>(P.samples);
+  constexpr std::uint64_t kChunk = 4096;
+  table.assign(static_cast<size_t>(g.ncells) * nreach, Best{});
+  RobotWorkspace ws(g.model);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, n);
+  Eigen::VectorXd q(n);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> Jv(3, n);
+  FacetSet fs;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic> proj(FacetSet::kMaxFacets, ndir);
+  std::int64_t my_in = 0, my_sing = 0;
+  for (;;) {
+    std::uint64_t begin = counts.next.fetch_add(kChunk);
+    if (begin >= N) break;
+    std::uint64_t end = std::min(N, begin + kChunk);
+    for (std::uint64_t i = begin; i < end; ++i) {
+      g.sample_q(i, q);
+      jacobian(g.model, ws, q, J);
+      const Eigen::Vector3d p = ws.tool.translation();
+      int lo = static_cast<int>(std::ceil((p.z() - hw - P.z_min) / P.z_step - 1e-12));
+      int hi = static_cast<int>(std::floor((p.z() + hw - P.z_min) / P.z_step + 1e-12));
+      lo = std::max(lo, 0), hi = std::min(hi, nz - 1);
+      bool any = false;
+      for (int l = lo; l <= hi; ++l) any |= std::abs(p.z() - P.z_at(l)) <= hw;
+      if (!any) continue;
+      ++my_in;
+      Jv = J.topRows<3>();
+      Eigen::Matrix3d JJt = Jv * Jv.transpose();
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+      es.computeDirect(JJt, Eigen::EigenvaluesOnly);
+      if (std::sqrt(std::max(0.0, es.eigenvalues()[0])) < P.sigma_min) {
+        ++my_sing;
+        continue;
+      }
+      fs.build(Jv, g.qdmax);
+      const double theta = std::atan2(p.y(), p.x());
+      const double reach = p.head<2>().norm();
+      const int rb = std::min(nreach - 1, static_cast<int>(reach / P.reach_bin));
+      // m . R_z(theta) u0 = (R_z(theta)^T m) . u0: rotate the facet normals instead.
+      Eigen::Matrix3d Rz = Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const int nf = static_cast<int>(fs.m.rows());
+      auto P_ = proj.topRows(nf);
+      P_.noalias() = (fs.m * Rz) * g.U0;
+      for (int d = 0; d < ndir; ++d) {
+        double mx = P_.col(d).cwiseAbs().maxCoeff();
+        double s_unc = mx > 0 ? 1.0 / mx : 0.0;
+        double s = std::min(s_unc, g.cap);
+        for (int l = lo; l <= hi; ++l) {
+          if (std::abs(p.z() - P.z_at(l)) > hw) continue;
+          Best& b = table[(static_cast<size_t>(l) * ndir + d) * nreach + rb];
+          if (s > b.speed || (s == b.speed && i < b.sample)) b = {s, s_unc, i};
         }
       }
-      if (progress) progress->add(end - begin);
     }
-    in_range += my_in;
-    singular += my_sing;
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < nthreads; ++t) pool.emplace_back(worker, t);
-  worker(0);
-  for (auto& th : pool) th.join();
-  if (progress) progress->finish();
+    if (progress) progress->add(end - begin);
+  }
+  counts.in_range += my_in;
+  counts.singular += my_sing;
+}
 
-  // Merge the per-thread tables.
+// The per-thread tables merged into the first (fastest; ties: the lowest sample index).
+std::vector<Best>& merge_tables(std::vector<std::vector<Best>>& tables) {
   auto& merged = tables[0];
-  for (int t = 1; t < nthreads; ++t)
+  for (size_t t = 1; t < tables.size(); ++t)
     for (size_t k = 0; k < merged.size(); ++k) {
       const Best& b = tables[t][k];
       Best& m = merged[k];
       if (b.speed > m.speed || (b.speed == m.speed && b.speed >= 0 && b.sample < m.sample)) m = b;
     }
+  return merged;
+}
 
-  auto hh = std::make_shared<Hedgehog>();
-  hh->params_ = P;
-  hh->dof_ = n;
-  hh->sampled_ = L.sampled;
-  hh->joint1_equivariant_ = L.equivariant;
-  hh->offsets_.assign(ncells + 1, 0);
-  RobotWorkspace ws(model);
+// The hedgehog's cells from the merged table: per cell the Pareto set over (speed, reach) of its
+// reach bins' samples, fastest first, with their configurations.
+struct Cells {
+  std::vector<std::uint32_t> offsets;  // cells + 1
+  std::vector<HedgehogEntry> entries;
+  std::vector<double> qs;              // n per entry
+};
+Cells pareto_cells(const BuildGrid& g, const std::vector<Best>& merged) {
+  const int n = g.n, nreach = g.nreach;
+  Cells out;
+  out.offsets.assign(g.ncells + 1, 0);
+  RobotWorkspace ws(g.model);
   Eigen::VectorXd q(n);
   std::vector<HedgehogEntry> cand;
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> q_of_sample;  // sample -> q_index
-  for (int c = 0; c < ncells; ++c) {
+  for (int c = 0; c < g.ncells; ++c) {
     cand.clear();
     for (int r = 0; r < nreach; ++r) {
       const Best& b = merged[static_cast<size_t>(c) * nreach + r];
       if (b.speed < 0) continue;
-      sample_q(b.sample, q);
-      const Eigen::Vector3d p = forward_kinematics(model, ws, q).translation();
+      g.sample_q(b.sample, q);
+      const Eigen::Vector3d p = forward_kinematics(g.model, ws, q).translation();
       HedgehogEntry e;
       e.speed = b.speed;
       e.uncapped = b.uncapped;
@@ -327,17 +340,50 @@ std::shared_ptr<Hedgehog> Hedgehog::build(const RobotModel& model, const Hedgeho
     });
     for (auto& e : keep) {
       std::uint64_t sample = e.q_index;
-      sample_q(sample, q);
-      e.q_index = static_cast<std::uint32_t>(hh->qs_.size() / n);
-      hh->qs_.insert(hh->qs_.end(), q.data(), q.data() + n);
-      hh->entries_.push_back(e);
+      g.sample_q(sample, q);
+      e.q_index = static_cast<std::uint32_t>(out.qs.size() / n);
+      out.qs.insert(out.qs.end(), q.data(), q.data() + n);
+      out.entries.push_back(e);
     }
-    hh->offsets_[c + 1] = static_cast<std::uint32_t>(hh->entries_.size());
+    out.offsets[c + 1] = static_cast<std::uint32_t>(out.entries.size());
   }
+  return out;
+}
+
+}  // namespace
+
+std::shared_ptr<Hedgehog> Hedgehog::build(const RobotModel& model, const HedgehogParams& P,
+                                          Progress* progress) {
+  P.validate("hedgehog parameters");
+  const auto t0 = std::chrono::steady_clock::now();
+  const int n = model.dof();
+  if (n > kMaxGenerators) throw Error("hedgehog: robot '" + model.name + "' has too many joints");
+  const BuildGrid g(model, P);
+
+  int nthreads = P.threads > 0 ? P.threads : static_cast<int>(std::thread::hardware_concurrency());
+  nthreads = std::max(1, std::min(nthreads, 64));
+  std::vector<std::vector<Best>> tables(nthreads);
+  SampleCounts counts;
+  std::vector<std::thread> pool;
+  for (int t = 1; t < nthreads; ++t)
+    pool.emplace_back([&, t] { sample_worker(g, tables[t], counts, progress); });
+  sample_worker(g, tables[0], counts, progress);
+  for (auto& th : pool) th.join();
+  if (progress) progress->finish();
+
+  Cells cells = pareto_cells(g, merge_tables(tables));
+  auto hh = std::make_shared<Hedgehog>();
+  hh->params_ = P;
+  hh->dof_ = n;
+  hh->sampled_ = g.L.sampled;
+  hh->joint1_equivariant_ = g.L.equivariant;
+  hh->offsets_ = std::move(cells.offsets);
+  hh->entries_ = std::move(cells.entries);
+  hh->qs_ = std::move(cells.qs);
   hh->stats_.samples = P.samples;
-  hh->stats_.in_range = in_range;
-  hh->stats_.singular = singular;
-  hh->stats_.cells = ncells;
+  hh->stats_.in_range = counts.in_range;
+  hh->stats_.singular = counts.singular;
+  hh->stats_.cells = g.ncells;
   hh->stats_.filled = hh->filled();
   hh->stats_.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

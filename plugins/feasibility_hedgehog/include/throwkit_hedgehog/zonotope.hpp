@@ -14,10 +14,13 @@
 // limit with the sign of n.G_k and the in-plane generators solve a smaller (2-D or 1-D) problem.
 #include <Eigen/Core>
 
+#include "throwkit/dof.hpp"
+
 namespace throwkit::hedgehog {
 
-/// Largest generator count supported by the allocation-free routines (joints of one arm).
-inline constexpr int kMaxGenerators = 16;
+/// Largest generator count supported by the allocation-free routines: one generator per arm
+/// joint, so throwkit's DoF bound.
+inline constexpr int kMaxGenerators = kMaxDofs;
 
 /// Exact s*(u). G is 3 x m (m <= kMaxGenerators), lim has m non-negative entries, u is a unit
 /// vector (not checked for speed; callers normalise). Returns 0 if u leaves the span of G.
