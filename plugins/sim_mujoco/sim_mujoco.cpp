@@ -17,6 +17,9 @@
 //   air_viscosity: 1.82e-5   # Pa s
 //   angular_drag: 1.5        # MuJoCo ellipsoid angular drag coefficient
 //   save_xml: ""             # write the generated MJCF there (debugging)
+//
+// Thread-safety: after configure(), simulate() may be called from several threads at once (each
+// run copies the compiled model).
 #include <throwkit/register_plugin.hpp>
 #include <throwkit/simulator.hpp>
 

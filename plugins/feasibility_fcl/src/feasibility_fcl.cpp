@@ -17,6 +17,8 @@
 //   flight_max_time: 3.0     # s
 //   reference_q: [...]       # reference configuration for the allowed pairs (default: midpoint)
 //   allowed_pairs: [[panda_link5, panda_link7]]   # body pairs never checked ('base', 'object')
+//
+// Thread-safety: after configure(), check() may be called from several threads at once.
 #include <throwkit/error.hpp>
 #include <throwkit/feasibility.hpp>
 #include <throwkit/flight_model.hpp>

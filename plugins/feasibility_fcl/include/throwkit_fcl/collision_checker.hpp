@@ -58,9 +58,12 @@
 //
 // The verdict, failure time, link and obstacle are those of checking every sample (test
 // FclChecker.SkippingSweepAgreesWithEverySampleChecked), and the whole Result but `samples` is
-// that of the previous scheduled checker, fcl_check::v1 (collision_checker_v1.hpp; test
+// that of the reference checker fcl_check::v1 (tests/reference/fcl_v1; test
 // FclChecker.SweepResultsAreIdenticalToThePreviousChecker, bench_fcl); Result::samples counts
 // the configurations actually evaluated.
+//
+// Thread-safety: a CollisionChecker is immutable after construction; its const methods may be
+// called from several threads at once (each call uses scratch memory of its own).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>

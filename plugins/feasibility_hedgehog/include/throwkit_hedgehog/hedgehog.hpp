@@ -12,6 +12,9 @@
 // Speeds are exact (zonotope closed form, zonotope.hpp), not LP approximations. Each cell keeps a
 // small Pareto set over (speed, horizontal reach of the tool): the fastest configuration is rarely
 // the one reaching furthest, and the matcher can trade one for the other.
+//
+// Thread-safety: a built or loaded Hedgehog is only read (its const methods are safe from several
+// threads); build() runs params.threads threads of its own.
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>

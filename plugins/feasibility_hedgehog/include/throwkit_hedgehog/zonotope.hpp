@@ -12,6 +12,8 @@
 // realise() returns a joint velocity that attains a velocity inside Z, feasible by construction:
 // the point s*(u) u lies on a facet, where every generator not in the facet plane sits at its
 // limit with the sign of n.G_k and the in-plane generators solve a smaller (2-D or 1-D) problem.
+//
+// Thread-safety: the free functions are pure; a FacetSet is used by one thread at a time.
 #include <Eigen/Core>
 
 #include "throwkit/dof.hpp"
