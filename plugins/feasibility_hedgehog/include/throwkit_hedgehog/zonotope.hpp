@@ -12,12 +12,17 @@
 // realise() returns a joint velocity that attains a velocity inside Z, feasible by construction:
 // the point s*(u) u lies on a facet, where every generator not in the facet plane sits at its
 // limit with the sign of n.G_k and the in-plane generators solve a smaller (2-D or 1-D) problem.
+//
+// Thread-safety: the free functions are pure; a FacetSet is used by one thread at a time.
 #include <Eigen/Core>
+
+#include "throwkit/dof.hpp"
 
 namespace throwkit::hedgehog {
 
-/// Largest generator count supported by the allocation-free routines (joints of one arm).
-inline constexpr int kMaxGenerators = 16;
+/// Largest generator count supported by the allocation-free routines: one generator per arm
+/// joint, so throwkit's DoF bound.
+inline constexpr int kMaxGenerators = kMaxDofs;
 
 /// Exact s*(u). G is 3 x m (m <= kMaxGenerators), lim has m non-negative entries, u is a unit
 /// vector (not checked for speed; callers normalise). Returns 0 if u leaves the span of G.
