@@ -290,17 +290,11 @@ struct SequenceScene::Impl {
 };
 
 namespace {
-const PneumaticEffector& pneumatic_of(const Setup& setup) {
-  const auto* pe = dynamic_cast<const PneumaticEffector*>(setup.effector.get());
-  if (!pe)
-    throw Error(setup.config.file + ": plugins.effector '" + (setup.effector ? setup.effector->alias() : std::string()) +
-                "' is not the pneumatic tool (effector/pneumatic); `throwkit sequence` needs it");
-  return *pe;
-}
+PneumaticTool pneumatic_of(const Setup& setup) { return pneumatic_tool_of(setup); }
 }  // namespace
 
 SequenceScene::SequenceScene(const Setup& setup, const SequencePoses& poses)
-    : impl_(new Impl(setup, poses, pneumatic_of(setup).tool())) {
+    : impl_(new Impl(setup, poses, pneumatic_of(setup))) {
   impl_->setup_ptr = &setup;
 }
 void SequenceScene::set_resting(const Eigen::Isometry3d& tool_tcp, const Eigen::Isometry3d& object_tcp) {
@@ -335,7 +329,7 @@ struct Infeasible {
 class SequencePlanner {
  public:
   SequencePlanner(const Setup& setup, const SequencePoses& poses)
-      : setup_(setup), m_(setup.robot), poses_(poses), pe_(pneumatic_of(setup)), scene_(setup, poses), ws_(m_) {
+      : setup_(setup), m_(setup.robot), poses_(poses), tool_(pneumatic_of(setup)), scene_(setup, poses), ws_(m_) {
     limits_ = kinematic_limits(m_);
     popt_ = load_planner_options(setup.config);
     if (m_.base.present)
@@ -607,7 +601,7 @@ class SequencePlanner {
 
   void plan(SequenceResult& res) {
     const int n = m_.dof();
-    const PneumaticTool& tool = pe_.tool();
+    const PneumaticTool& tool = tool_;
     // Start.
     Eigen::VectorXd q0 = 0.5 * (m_.limits.q_min + m_.limits.q_max);
     if (!setup_.config.start_q.empty()) q0 = Eigen::Map<const Eigen::VectorXd>(setup_.config.start_q.data(), n);
@@ -683,7 +677,7 @@ class SequencePlanner {
     bool found = false;
     for (size_t k = 0; k < froms.size() && !found; ++k) {
       tq.current.q = froms[k];
-      ThrowPlan tp_k = plan_pneumatic(setup_, tq, popt_);
+      ThrowPlan tp_k = setup_.effector->plan_static_release(setup_, tq, popt_);
       const std::string from = k == 0 ? "from the lift pose" : k == 1 ? "from the start" : "from random configuration " + std::to_string(k - 1);
       if (!tp_k.feasible) {
         if (throw_why.empty()) throw_why = from + ": " + tp_k.reason;
@@ -732,7 +726,7 @@ class SequencePlanner {
   const Setup& setup_;
   const RobotModel& m_;
   const SequencePoses& poses_;
-  const PneumaticEffector& pe_;
+  const PneumaticTool tool_;
   SequenceScene scene_;
   RobotWorkspace ws_;
   KinematicLimits limits_;

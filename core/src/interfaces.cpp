@@ -1,10 +1,12 @@
 // Non-virtual public methods of the FeasibilityChecker, EndEffector and Simulator interfaces:
-// input checks, then the plugin's do_* hook.
+// input checks, then the plugin's do_* hook (contracts in their headers).
 #include <cmath>
 
 #include "throwkit/end_effector.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/feasibility.hpp"
+#include "throwkit/planner.hpp"
+#include "throwkit/setup.hpp"
 #include "throwkit/simulator.hpp"
 
 namespace throwkit {
@@ -52,6 +54,36 @@ ReleaseCommand EndEffector::release_command(double release_time,
     throw Error("effector plugin '" + alias() + "': release time " + std::to_string(release_time) +
                 " must be finite and >= 0");
   return do_release_command(release_time, candidate);
+}
+
+ThrowPlan EndEffector::plan_static_release(const Setup& setup, const ThrowQuery& query,
+                                           const PlannerOptions& options) const {
+  const std::string who = "effector plugin '" + alias() + "'";
+  if (!capabilities().static_release)
+    throw Error(who + " does not plan static releases (capabilities.static_release = false); "
+                "moving releases are planned by the Planner from proposals");
+  if (!setup.flight || !setup.trajectory)
+    throw Error(who + ": static release planning needs the setup's flight and trajectory plugins (" +
+                setup.config.file + ": plugins.flight, plugins.trajectory)");
+  check_query(query, who);
+  const int n = setup.robot.total_dof();
+  if (query.current.q.size() != n)
+    throw Error(who + ": the current state has " + std::to_string(query.current.q.size()) +
+                " joint positions, the robot has " + std::to_string(n) + " DoFs");
+  if (query.current.qd.size() && query.current.qd.size() != n)
+    throw Error(who + ": the current state has " + std::to_string(query.current.qd.size()) +
+                " joint velocities, the robot has " + std::to_string(n) + " DoFs");
+  if (!(options.dt > 0) || !std::isfinite(options.dt))
+    throw Error(who + ": planner dt " + std::to_string(options.dt) + " s must be finite and > 0");
+  if (options.max_trajectories < 1)
+    throw Error(who + ": planner max_trajectories " + std::to_string(options.max_trajectories) + " must be >= 1");
+  if (!std::isfinite(options.landing_tolerance))
+    throw Error(who + ": planner landing_tolerance must be finite");
+  return do_plan_static_release(setup, query, options);
+}
+
+ThrowPlan EndEffector::do_plan_static_release(const Setup&, const ThrowQuery&, const PlannerOptions&) const {
+  throw Error("effector plugin '" + alias() + "' declares static_release but does not implement it");
 }
 
 SimOutcome Simulator::simulate(const ThrowPlan& plan, const SimPerturbation& p) const {

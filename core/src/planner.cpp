@@ -10,7 +10,6 @@
 #include <sstream>
 
 #include "throwkit/error.hpp"
-#include "throwkit/pneumatic.hpp"
 #include "throwkit/yaml_reader.hpp"
 
 namespace throwkit {
@@ -618,7 +617,7 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
 
   const ThrowQuery q = checked_query(m, query);
   const JointState& current = q.current;
-  if (setup_.effector->capabilities().static_release) return plan_pneumatic(setup_, q, opt_);
+  if (setup_.effector->capabilities().static_release) return setup_.effector->plan_static_release(setup_, q, opt_);
 
   // ---- proposals
   auto t0 = Clock::now();

@@ -191,24 +191,19 @@ struct PoseChoice {
 
 }  // namespace
 
-ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const PlannerOptions& opt) {
-  const auto* pe = dynamic_cast<const PneumaticEffector*>(setup.effector.get());
-  if (!pe)
-    throw Error(setup.config.file + ": plugins.effector '" + (setup.effector ? setup.effector->alias() : "") +
-                "' is not a throwkit::PneumaticEffector (pneumatic.hpp), required for static release");
-  return plan_pneumatic(setup, query, pneumatic_plan_options(pe->plan_options(), opt));
+ThrowPlan PneumaticEffector::do_plan_static_release(const Setup& setup, const ThrowQuery& query,
+                                                   const PlannerOptions& options) const {
+  return plan_pneumatic(setup, query, *this, pneumatic_plan_options(plan_options(), options));
 }
 
-ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const PneumaticPlanOptions& opt) {
+ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const PneumaticEffector& effector,
+                         const PneumaticPlanOptions& opt) {
   const auto t_start = Clock::now();
   const RobotModel& m = setup.robot;
   const int na = m.dof(), n = m.total_dof();
-  if (!setup.effector || !setup.flight || !setup.trajectory)
-    throw Error("plan_pneumatic: the setup has no effector, flight or trajectory plugin loaded");
-  const auto* pe = dynamic_cast<const PneumaticEffector*>(setup.effector.get());
-  if (!pe)
-    throw Error(setup.config.file + ": plugins.effector '" + setup.effector->alias() +
-                "' declares static_release but is not a throwkit::PneumaticEffector (pneumatic.hpp)");
+  if (!setup.flight || !setup.trajectory)
+    throw Error("plan_pneumatic: the setup has no flight or trajectory plugin loaded");
+  const PneumaticEffector* pe = &effector;
   const PneumaticTool& tool = pe->tool();
   const LaunchModel& launch = pe->launch_model();
   ThrowPlan plan;
@@ -463,7 +458,7 @@ ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const Pneu
     cand.release_velocity = v_exit;
     cand.predicted_landing = lc.landing;
     cand.speed_margin = launch.exit_speed(tool.max_pressure_bar, cond_at(valve, cup_a.z(), pitch)) - sh.speed;
-    cand.source = setup.effector->alias();
+    cand.source = pe->alias();
     if (m.base.present) cand.base_pose = query.base_pose;
     tt = Clock::now();
     bool ok = true;

@@ -8,8 +8,10 @@
 #include <random>
 #include <sstream>
 
+#include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/pneumatic.hpp"
+#include "throwkit/setup.hpp"
 #include "throwkit/yaml_reader.hpp"
 
 namespace throwkit {
@@ -88,6 +90,17 @@ PneumaticTool read_pneumatic_tool(const YamlReader& r) {
 
 PneumaticTool load_pneumatic_tool(const std::string& file) {
   return read_pneumatic_tool(YamlReader::load_file(file));
+}
+
+PneumaticTool pneumatic_tool_of(const Setup& setup) {
+  if (!setup.effector || !setup.effector->capabilities().static_release)
+    throw Error(setup.config.file + ": plugins.effector '" + (setup.effector ? setup.effector->alias() : std::string()) +
+                "' is not the pneumatic tool (effector/pneumatic, static_release)");
+  const YamlReader params = plugin_params(setup.config.effector, setup.config.file);
+  if (params.has("tool")) return load_pneumatic_tool(params.get_path("tool"));
+  PneumaticTool t;
+  t.validate("effector/pneumatic default tool");
+  return t;
 }
 
 ObjectModel pneumatic_object(const ObjectModel& object, const PneumaticTool& tool) {

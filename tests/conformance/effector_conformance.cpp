@@ -1,11 +1,13 @@
 // EndEffector suite: every effector plugin's release commands are consistent with the plan
 // (the object leaves at the planned release time under the nominal delay), its delays lie in its
-// declared window, and out-of-range requests and parameters are rejected.
+// declared window, out-of-range requests and parameters are rejected, and plan_static_release is
+// refused by an effector that does not declare static_release.
 #include <cmath>
 #include <limits>
 
 #include "spec.hpp"
 #include "throwkit/end_effector.hpp"
+#include "throwkit/planner.hpp"
 
 namespace throwkit::conformance {
 namespace {
@@ -60,6 +62,18 @@ TEST_P(EffectorConformance, UnknownParametersAreRejected) {
   YAML::Node params = GetParam().params ? YAML::Clone(GetParam().params) : YAML::Node(YAML::NodeType::Map);
   params["no_such_parameter_xyz"] = 1.0;
   EXPECT_THROW(p->configure(s.ctx, YamlReader(params, GetParam().file, "params")), Error);
+}
+
+TEST_P(EffectorConformance, StaticReleasePlanningOnlyWhenDeclared) {
+  auto e = make_under_test<EndEffector>(GetParam());
+  if (e->capabilities().static_release) GTEST_SKIP() << "declares static_release (effector_pneumatic_conformance.cpp)";
+  throwkit::Setup& s = setup_for(GetParam(), false);
+  ThrowQuery q;
+  q.box.center = Eigen::Vector3d(1.0, 0.0, -0.2);
+  q.current = JointState::zeros(s.robot.total_dof());
+  q.current.q = 0.5 * (s.robot.limits.q_min + s.robot.limits.q_max);
+  EXPECT_THROW(e->plan_static_release(s, q, PlannerOptions{}), Error)
+      << "an effector without static_release must refuse static-release planning";
 }
 
 THROWKIT_CONFORMANCE_SUITE(EffectorConformance, "effector");

@@ -1,9 +1,10 @@
-// effector/finger: delays from the object, parameter overrides, invalid windows rejected, and the
-// command time against the closed form t_release - nominal.
+// effector/finger: delays from the object, parameter overrides, invalid windows rejected, the
+// command time against the closed form t_release - nominal, and no static-release planning.
 #include <gtest/gtest.h>
 
 #include "throwkit/config.hpp"
 #include "throwkit/end_effector.hpp"
+#include "throwkit/planner.hpp"
 #include "throwkit/registry.hpp"
 #include "throwkit/setup.hpp"
 
@@ -58,4 +59,20 @@ TEST(EffectorFinger, InvalidWindowsAndUnknownKeysAreErrors) {
   EXPECT_THROW(finger("{delay_nominal: .nan}"), Error);
   EXPECT_THROW(finger("{delay: 0.1}"), Error);
   EXPECT_NO_THROW(finger("{delay_nominal: 0.1, delay_min: 0.1, delay_max: 0.1}"));
+}
+
+// Fingers release while moving: the static-release entry point refuses, naming the plugin and the
+// capability, before looking at the query.
+TEST(EffectorFinger, RefusesStaticReleasePlanning) {
+  auto e = finger("{}");
+  ThrowQuery q;
+  q.box.center = Eigen::Vector3d(1.0, 0, -0.2);
+  q.current = JointState::zeros(panda().robot.total_dof());
+  try {
+    e->plan_static_release(panda(), q, PlannerOptions{});
+    FAIL() << "no error";
+  } catch (const Error& err) {
+    EXPECT_NE(std::string(err.what()).find("effector/finger"), std::string::npos) << err.what();
+    EXPECT_NE(std::string(err.what()).find("static_release"), std::string::npos) << err.what();
+  }
 }

@@ -330,7 +330,7 @@ Planned plan_config(const std::string& config, const std::string& effector_param
     qq.current.q.head(r.setup->robot.dof()) = 0.5 * (r.setup->robot.limits.q_min + r.setup->robot.limits.q_max);
     return qq;
   }();
-  r.plan = plan_pneumatic(*r.setup, q, po);
+  r.plan = r.setup->effector->plan_static_release(*r.setup, q, po);
   return r;
 }
 }  // namespace
@@ -431,6 +431,55 @@ TEST(PneumaticPlanLimits, TooWeakToolIsInfeasibleNamingThePressure) {
   EXPECT_NE(r.plan.reason.find("bar"), std::string::npos) << r.plan.reason;
   EXPECT_NE(r.plan.reason.find("0.3 bar"), std::string::npos) << r.plan.reason;
   std::printf("reason: %s\n", r.plan.reason.c_str());
+}
+
+// The checked entry point refuses malformed input before planning, naming what is wrong.
+TEST(PneumaticPlanInput, PlanStaticReleaseRefusesBadInput) {
+  if (!plugins_available()) GTEST_SKIP() << "effector/pneumatic plugin not built";
+  Config cfg = load_config(src("configs/panda_pneumatic_dishwasher.yaml"));
+  auto s = make_setup(cfg, SetupOptions{.build_brt = false, .progress = false});
+  const EndEffector& e = *s->effector;
+  ThrowQuery q;
+  q.box = cfg.env.box;
+  q.box.center = *cfg.default_target;
+  q.current = JointState::zeros(s->robot.total_dof());
+  q.current.q = 0.5 * (s->robot.limits.q_min + s->robot.limits.q_max);
+  const PlannerOptions po;
+  auto refuses = [&](const ThrowQuery& qq, const PlannerOptions& o, const char* what, const char* word,
+                     const throwkit::Setup* setup = nullptr) {
+    try {
+      e.plan_static_release(setup ? *setup : *s, qq, o);
+      ADD_FAILURE() << what << ": no error";
+    } catch (const Error& err) {
+      EXPECT_NE(std::string(err.what()).find("effector/pneumatic"), std::string::npos) << what << ": " << err.what();
+      EXPECT_NE(std::string(err.what()).find(word), std::string::npos) << what << ": " << err.what();
+    }
+  };
+  ThrowQuery bad = q;
+  bad.box.center.x() = NAN;
+  refuses(bad, po, "NaN box centre", "target box centre");
+  bad = q;
+  bad.box.size.x() = 0;
+  refuses(bad, po, "empty box", "box size");
+  bad = q;
+  bad.current.q = Eigen::VectorXd::Zero(3);
+  refuses(bad, po, "wrong DoF count", "3 joint positions");
+  bad = q;
+  bad.current.qd = Eigen::VectorXd::Zero(2);
+  refuses(bad, po, "wrong velocity count", "2 joint velocities");
+  PlannerOptions o = po;
+  o.dt = 0;
+  refuses(q, o, "dt = 0", "dt");
+  o = po;
+  o.max_trajectories = 0;
+  refuses(q, o, "max_trajectories = 0", "max_trajectories");
+  o = po;
+  o.landing_tolerance = INFINITY;
+  refuses(q, o, "infinite landing tolerance", "landing_tolerance");
+  auto no_traj = make_setup(cfg, SetupOptions{.load_plugins = false, .progress = false});
+  refuses(q, po, "no trajectory plugin", "trajectory", no_traj.get());
+  // The valid query plans.
+  EXPECT_TRUE(e.plan_static_release(*s, q, po).feasible);
 }
 
 // ------------------------------------------------------------------------------- plugin

@@ -1,6 +1,6 @@
 // Pneumatic throws of D4.5 section 3.3 in MuJoCo (sim/mujoco, independent of throwkit's flight
 // models): the pollen and dishwasher filters thrown 0.85 m beyond the Panda's reach. Plans come
-// from plan_pneumatic; the simulator carries the object on the tool's cup (pneumatic_object).
+// from the effector's plan_static_release; the simulator carries the object on the tool's cup (pneumatic_object).
 // Reports the landing error per object, nominal and under seeded perturbations (mass +-5 %,
 // drag x0.8..1.2); asserts the nominal throws land in the box.
 #include <gtest/gtest.h>
@@ -10,6 +10,7 @@
 #include <random>
 
 #include "throwkit/config.hpp"
+#include "throwkit/planner.hpp"
 #include "throwkit/pneumatic.hpp"
 #include "throwkit/registry.hpp"
 #include "throwkit/setup.hpp"
@@ -37,11 +38,9 @@ TEST_P(PneumaticSim, LandsInTheBoxInMujoco) {
   q.box.center = *cfg.default_target;
   q.current = JointState::zeros(setup->robot.total_dof());
   q.current.q = 0.5 * (setup->robot.limits.q_min + setup->robot.limits.q_max);
-  const ThrowPlan plan = plan_pneumatic(*setup, q, PlannerOptions{});
+  const ThrowPlan plan = setup->effector->plan_static_release(*setup, q, PlannerOptions{});
   ASSERT_TRUE(plan.feasible) << plan.reason;
-  const auto* pe = dynamic_cast<const PneumaticEffector*>(setup->effector.get());
-  ASSERT_NE(pe, nullptr);
-  const ObjectModel on_cup = pneumatic_object(setup->object, pe->tool());
+  const ObjectModel on_cup = pneumatic_object(setup->object, pneumatic_tool_of(*setup));
   PluginContext ctx = setup->ctx;
   ctx.object = &on_cup;
   auto sim = PluginRegistry::instance().create<Simulator>("sim/mujoco");

@@ -247,7 +247,15 @@ class PneumaticEffector : public EndEffector {
  private:
   virtual ReleaseCommand do_push_command(double release_time, const ThrowCandidate& candidate,
                                          double valve_ms) const = 0;
+  /// plan_pneumatic() with plan_options() overlaid by the Planner's options (pneumatic_plan_options).
+  ThrowPlan do_plan_static_release(const Setup& setup, const ThrowQuery& query,
+                                   const PlannerOptions& options) const override;
 };
+
+/// The tool of the config's effector, read from its params as effector/pneumatic reads them
+/// (params.tool, or the built-in defaults). Throws throwkit::Error naming the config when the
+/// setup's effector does not declare static_release.
+PneumaticTool pneumatic_tool_of(const Setup& setup);
 
 // ------------------------------------------------------------------------------ planning
 /// Damped least-squares IK for a static tool pose: the point `offset` metres along tool z must be
@@ -268,13 +276,11 @@ PneumaticPlanOptions read_pneumatic_plan_options(const YamlReader& reader);
 /// max_trajectories capped by the Planner's.
 PneumaticPlanOptions pneumatic_plan_options(const PneumaticPlanOptions& base, const PlannerOptions& planner);
 
-/// Plans a static-release (pneumatic) throw: a verified motion from query.current to a static
-/// tool pose, then the push. setup.effector must be a PneumaticEffector (else throwkit::Error).
-/// Infeasible queries return feasible = false with a reason (e.g. the pressure needed when every
-/// pose needs more than the tool's maximum).
-ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const PneumaticPlanOptions& opt);
-/// Same with the effector's plan_options() overlaid with the Planner's dt, verifier settings,
-/// landing tolerance, Cartesian limit and max_trajectories (for Planner::plan's dispatch).
-ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const PlannerOptions& opt);
+/// Plans a static-release (pneumatic) throw with `effector`'s tool and launch model: a verified
+/// motion from query.current to a static tool pose, then the push. Infeasible queries return
+/// feasible = false with a reason (e.g. the pressure needed when every pose needs more than the
+/// tool's maximum). Throws throwkit::Error when the setup has no flight or trajectory plugin.
+ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const PneumaticEffector& effector,
+                         const PneumaticPlanOptions& opt);
 
 }  // namespace throwkit
