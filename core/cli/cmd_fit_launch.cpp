@@ -17,7 +17,7 @@
 #include "command.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/object_model.hpp"
-#include "throwkit/pneumatic.hpp"
+#include "throwkit_pneumatic/pneumatic.hpp"
 
 namespace throwkit::cli {
 namespace {

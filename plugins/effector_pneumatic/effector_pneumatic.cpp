@@ -25,7 +25,7 @@
 #include <memory>
 #include <throwkit/error.hpp>
 #include <throwkit/object_model.hpp>
-#include <throwkit/pneumatic.hpp>
+#include <throwkit_pneumatic/pneumatic.hpp>
 #include <throwkit/register_plugin.hpp>
 #include <throwkit/robot_model.hpp>
 #include <throwkit/yaml_reader.hpp>

@@ -14,7 +14,7 @@
 #include "spec.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/planner.hpp"
-#include "throwkit/pneumatic.hpp"
+#include "throwkit_pneumatic/pneumatic.hpp"
 #include "throwkit/robot_model.hpp"
 #include "throwkit/verifier.hpp"
 

@@ -17,7 +17,7 @@
 
 #include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
-#include "throwkit/pneumatic.hpp"
+#include "throwkit_pneumatic/pneumatic.hpp"
 #include "throwkit/robot_model.hpp"
 #include "throwkit/sequence.hpp"
 #include "throwkit/setup.hpp"

@@ -13,7 +13,7 @@
 
 #include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
-#include "throwkit/pneumatic.hpp"
+#include "throwkit_pneumatic/pneumatic.hpp"
 #include "throwkit/registry.hpp"
 #include "throwkit/robot_model.hpp"
 #include "throwkit/setup.hpp"

@@ -10,7 +10,7 @@
 
 #include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
-#include "throwkit/pneumatic.hpp"
+#include "throwkit_pneumatic/pneumatic.hpp"
 #include "throwkit/setup.hpp"
 #include "throwkit/yaml_reader.hpp"
 

@@ -13,7 +13,7 @@
 #include "throwkit/brt.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/flight_model.hpp"
-#include "throwkit/pneumatic.hpp"
+#include "throwkit_pneumatic/pneumatic.hpp"
 #include "throwkit/robot_model.hpp"
 #include "throwkit/setup.hpp"
 #include "throwkit/yaml_reader.hpp"

@@ -10,7 +10,7 @@
 #include <random>
 
 #include "throwkit/error.hpp"
-#include "throwkit/pneumatic.hpp"
+#include "throwkit_pneumatic/pneumatic.hpp"
 
 namespace throwkit {
 
