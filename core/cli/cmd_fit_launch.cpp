@@ -1,7 +1,7 @@
 // `throwkit fit-launch --log F.csv [--object NAME] [--target exit_speed|distance] [--degree 2]
 //                     [--split 0.7,0.15] [--seed 1] [--json]`
 //   Fits the learned launch model of the pneumatic tool (ridge regression on polynomial features,
-//   pneumatic.hpp) per object of a throw log and reports train / validation / test RMSE.
+//   throwkit_pneumatic/launch_model.hpp) per object of a throw log and reports train / validation / test RMSE.
 // `throwkit make-throw-log --out F.csv [--tool T.yaml] [--objects a.yaml,b.yaml] [--rows 120]
 //                         [--seed 7] [--speed-noise 0.05] [--distance-noise 0.03]`
 //   Writes a SYNTHETIC throw log: the physics launch model plus Gaussian noise (seeded), the
@@ -17,7 +17,9 @@
 #include "command.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/object_model.hpp"
-#include "throwkit_pneumatic/pneumatic.hpp"
+#include "throwkit_pneumatic/launch_model.hpp"
+#include "throwkit_pneumatic/throw_log.hpp"
+#include "throwkit_pneumatic/tool.hpp"
 
 namespace throwkit::cli {
 namespace {

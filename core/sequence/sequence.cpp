@@ -23,7 +23,7 @@
 
 #include "throwkit/error.hpp"
 #include "throwkit/planner.hpp"
-#include "throwkit_pneumatic/pneumatic.hpp"
+#include "throwkit_pneumatic/tool.hpp"
 #include "throwkit/robot_model.hpp"
 #include "throwkit/setup.hpp"
 #include "throwkit/verifier.hpp"

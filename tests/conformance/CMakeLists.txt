@@ -3,7 +3,7 @@
 #   throwkit-conformance path/to/libmy_plugin.so [--config my.yaml]
 file(GLOB THROWKIT_CONFORMANCE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(throwkit-conformance ${THROWKIT_CONFORMANCE_SOURCES})
-target_link_libraries(throwkit-conformance PRIVATE throwkit_core throwkit_pneumatic GTest::gtest Threads::Threads)
+target_link_libraries(throwkit-conformance PRIVATE throwkit_core GTest::gtest Threads::Threads)
 target_compile_options(throwkit-conformance PRIVATE ${THROWKIT_WARNINGS})
 target_include_directories(throwkit-conformance PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(throwkit-conformance PRIVATE THROWKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

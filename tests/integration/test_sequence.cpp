@@ -17,7 +17,7 @@
 
 #include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
-#include "throwkit_pneumatic/pneumatic.hpp"
+#include "throwkit_pneumatic/tool.hpp"
 #include "throwkit/robot_model.hpp"
 #include "throwkit/sequence.hpp"
 #include "throwkit/setup.hpp"
@@ -139,7 +139,7 @@ TEST(Sequence, PosesReachedAsGiven) {
   const Eigen::Isometry3d Tt = forward_kinematics(m, ws, end_q("approach_tool"));
   EXPECT_LT((Tt.translation() - f.poses.tool.pose.translation()).norm(), 1e-5);
   EXPECT_LT(Eigen::AngleAxisd(Tt.linear().transpose() * f.poses.tool.pose.linear()).angle(), 1e-4);
-  const double L = dynamic_cast<const PneumaticEffector&>(*f.setup->effector).tool().length;
+  const double L = pneumatic_tool_of(*f.setup).length;
   const Eigen::Isometry3d To = forward_kinematics(m, ws, end_q("approach_object")) * Eigen::Translation3d(0, 0, L);
   EXPECT_LT((To.translation() - f.poses.object.pose.translation()).norm(), 1e-5);
   EXPECT_LT(Eigen::AngleAxisd(To.linear().transpose() * f.poses.object.pose.linear()).angle(), 1e-4);
@@ -363,7 +363,7 @@ TEST(Sequence, ValveCommandsInOrder) {
   const JointState at = launch.trajectory.state_at(push.time - launch.t_start);
   EXPECT_LT((at.q - r.throw_plan.candidate.q).norm(), 1e-9);
   EXPECT_LT(at.qd.norm(), 1e-12);
-  const auto& tool = dynamic_cast<const PneumaticEffector&>(*f.setup->effector).tool();
+  const auto& tool = pneumatic_tool_of(*f.setup);
   EXPECT_GT(push.pressure_bar, 0.0);
   EXPECT_LE(push.pressure_bar, tool.max_pressure_bar);
   EXPECT_GE(push.valve_ms, tool.valve_ms_min);

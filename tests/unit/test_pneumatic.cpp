@@ -1,6 +1,7 @@
-// Pneumatic hand-tool: launch models (physics closed form, generic inverse, learned regression),
-// throw log, IK for the static pose, and the static-release planning path flown forward with an
-// independent RK4 integration of the drag ODE.
+// Pneumatic hand-tool (plugins/effector_pneumatic and its library throwkit_pneumatic): launch
+// models (physics closed form, generic inverse, learned regression), throw log, IK for the static
+// pose, the static-release planning path flown forward with an independent RK4 integration of the
+// drag ODE, and the plugin's commands against its launch model.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -13,12 +14,16 @@
 
 #include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
-#include "throwkit_pneumatic/pneumatic.hpp"
 #include "throwkit/registry.hpp"
 #include "throwkit/robot_model.hpp"
 #include "throwkit/setup.hpp"
 #include "throwkit/verifier.hpp"
 #include "throwkit/yaml_reader.hpp"
+#include "throwkit_pneumatic/launch_model.hpp"
+#include "throwkit_pneumatic/launcher.hpp"
+#include "throwkit_pneumatic/throw_log.hpp"
+#include "throwkit_pneumatic/tool.hpp"
+#include "throwkit_pneumatic/tool_axis_ik.hpp"
 
 using namespace throwkit;
 namespace fs = std::filesystem;
@@ -494,8 +499,9 @@ TEST(PneumaticEffectorPlugin, RejectsMovingArmsOffAxisAndOutOfRangeRequests) {
   e->configure(s->ctx, YamlReader(YAML::Node(), "t.yaml", "params"));
   EXPECT_TRUE(e->capabilities().static_release);
   EXPECT_FALSE(e->capabilities().moving_release);
-  auto* pe = dynamic_cast<PneumaticEffector*>(e.get());
-  ASSERT_NE(pe, nullptr);
+  // The plugin's model, read from the same (default) params by the tool's library.
+  const PneumaticLauncher launcher(YamlReader(YAML::Node(), "t.yaml", "params"), s->ctx);
+  const PneumaticLauncher* pe = &launcher;
   RobotWorkspace ws(s->robot);
   const Eigen::VectorXd q = 0.5 * (s->robot.limits.q_min + s->robot.limits.q_max);
   const Eigen::Isometry3d T = forward_kinematics(s->robot, ws, q);
@@ -509,6 +515,7 @@ TEST(PneumaticEffectorPlugin, RejectsMovingArmsOffAxisAndOutOfRangeRequests) {
   EXPECT_NEAR(cmd.pressure_bar, 4.0, 1e-9);
   EXPECT_DOUBLE_EQ(cmd.valve_ms, pe->tool().valve_ms_nominal);
   EXPECT_NEAR(cmd.command_time + cmd.expected_delay, 1.0, 1e-12);
+  EXPECT_EQ(pe->push_command(1.0, c, pe->tool().valve_ms_nominal).pressure_bar, cmd.pressure_bar);
   EXPECT_NEAR(pe->push_command(1.0, c, 30.0).pressure_bar, 8.0, 1e-9);  // half the time, twice the pressure
   EXPECT_THROW(pe->push_command(1.0, c, 5.0), Error);                  // valve time outside the range
   // Needs 12 bar: error naming it.
@@ -526,4 +533,121 @@ TEST(PneumaticEffectorPlugin, RejectsMovingArmsOffAxisAndOutOfRangeRequests) {
   ThrowCandidate off = c;
   off.release_velocity = v4 * T.linear().col(0);
   EXPECT_THROW(e->release_command(1.0, off), Error);
+}
+
+// ------------------------------------------------------------ plugin against its launch model
+// effector/pneumatic as the conformance spec configures it (dishwasher filter setup, the repo
+// tool, physics launch model), against the library's model read from the same params: commands
+// reproduce the exit speed through the model, with pressure, voltage, valve time and delays
+// inside the tool's declared ranges; out-of-range requests are throwkit::Errors.
+namespace {
+class PneumaticEffectorModel : public ::testing::Test {
+ protected:
+  std::unique_ptr<throwkit::Setup> s;
+  std::shared_ptr<EndEffector> e;
+  std::unique_ptr<PneumaticLauncher> pe;
+  void SetUp() override {
+    if (!plugins_available()) GTEST_SKIP() << "effector/pneumatic plugin not built";
+    s = make_setup(load_config(src("configs/panda_pneumatic_dishwasher.yaml")),
+                   SetupOptions{.load_plugins = false, .progress = false});
+    const YamlReader params(YAML::Load("{tool: " + src("tools/unipi_pneumatic_tool.yaml") + ", launch_model: physics}"),
+                            "spec.yaml", "params");
+    e = PluginRegistry::instance().create<EndEffector>("effector/pneumatic");
+    e->configure(s->ctx, params);
+    pe = std::make_unique<PneumaticLauncher>(params, s->ctx);
+  }
+  // A still candidate at the limits midpoint with exit speed `v` along the tool axis.
+  ThrowCandidate candidate(double v) const {
+    const RobotModel& m = s->robot;
+    RobotWorkspace ws(m);
+    ThrowCandidate c;
+    c.q = Eigen::VectorXd::Zero(m.total_dof());
+    c.q.head(m.dof()) = 0.5 * (m.limits.q_min + m.limits.q_max);
+    c.qd = Eigen::VectorXd::Zero(m.total_dof());
+    const Eigen::Isometry3d T = forward_kinematics(m, ws, c.q.head(m.dof()));
+    const Eigen::Vector3d z = T.linear().col(2);
+    c.release_position = (T * Eigen::Translation3d(0, 0, pe->tool().length) * s->object.grasp).translation();
+    c.release_velocity = v * z;
+    c.predicted_landing = Eigen::Vector3d(1.5, 0, -0.2);
+    c.gamma = std::atan2(z.z(), z.head<2>().norm());
+    return c;
+  }
+  LaunchConditions conditions(const ThrowCandidate& c, double valve_ms) const {
+    const Eigen::Vector3d z = c.release_velocity.normalized();
+    RobotWorkspace ws(s->robot);
+    const Eigen::Isometry3d T = forward_kinematics(s->robot, ws, c.q.head(s->robot.dof()));
+    const Eigen::Vector3d cup = T.translation() + pe->tool().length * T.linear().col(2);
+    return {valve_ms * 1e-3, cup.z() - c.predicted_landing.z(), std::atan2(z.z(), z.head<2>().norm()),
+            s->object.mass};
+  }
+};
+}  // namespace
+
+TEST_F(PneumaticEffectorModel, DelaysAreTheTools) {
+  EXPECT_FALSE(e->capabilities().moving_release) << "a static release does not release while moving";
+  const PneumaticTool& t = pe->tool();
+  EXPECT_NO_THROW(t.validate("tool of effector/pneumatic"));
+  double nom, lo, hi;
+  e->delay_window(nom, lo, hi);
+  EXPECT_DOUBLE_EQ(nom, t.delay_nominal);
+  EXPECT_DOUBLE_EQ(lo, t.delay_min);
+  EXPECT_DOUBLE_EQ(hi, t.delay_max);
+}
+
+TEST_F(PneumaticEffectorModel, PushReproducesTheExitSpeedWithinRanges) {
+  const PneumaticTool& t = pe->tool();
+  const LaunchModel& lm = pe->launch_model();
+  for (double share : {0.1, 0.35, 0.6, 0.9}) {
+    ThrowCandidate c = candidate(1.0);
+    const double valve = t.valve_ms_nominal;
+    const double v = lm.exit_speed(share * t.max_pressure_bar, conditions(c, valve));
+    ASSERT_GT(v, 0) << "launch model gives no speed at " << share * t.max_pressure_bar << " bar";
+    c.release_velocity *= v;
+    const double t_rel = 2.0;
+    const ReleaseCommand cmd = e->release_command(t_rel, c);
+    EXPECT_EQ(cmd.kind, "pneumatic_push");
+    EXPECT_NEAR(cmd.command_time + cmd.expected_delay, t_rel, 1e-12);
+    EXPECT_GE(cmd.expected_delay, cmd.delay_min);
+    EXPECT_LE(cmd.expected_delay, cmd.delay_max);
+    EXPECT_GE(cmd.pressure_bar, 0);
+    EXPECT_LE(cmd.pressure_bar, t.max_pressure_bar);
+    EXPECT_DOUBLE_EQ(cmd.valve_ms, valve);
+    EXPECT_NEAR(lm.exit_speed(cmd.pressure_bar, conditions(c, valve)), v, 1e-6 * std::max(1.0, v))
+        << "share " << share;
+    const double volt = t.voltage_for(cmd.pressure_bar);
+    EXPECT_GE(volt, std::min(t.voltage_min, t.voltage_max) - 1e-12);
+    EXPECT_LE(volt, std::max(t.voltage_min, t.voltage_max) + 1e-12);
+    ASSERT_EQ(cmd.tool_pose.size(), 6);
+    EXPECT_TRUE(cmd.tool_pose.allFinite());
+    // Another valve time within the range: the same exit speed, consistent with the model.
+    const double valve2 = 0.5 * (t.valve_ms_min + t.valve_ms_max);
+    try {
+      const ReleaseCommand c2 = pe->push_command(t_rel, c, valve2);
+      EXPECT_DOUBLE_EQ(c2.valve_ms, valve2);
+      EXPECT_NEAR(lm.exit_speed(c2.pressure_bar, conditions(c, valve2)), v, 1e-6 * std::max(1.0, v));
+    } catch (const Error& err) {
+      // Only allowed when that valve time needs an out-of-range pressure.
+      EXPECT_NE(std::string(err.what()).find("bar"), std::string::npos) << err.what();
+    }
+  }
+}
+
+TEST_F(PneumaticEffectorModel, RejectsOutOfRangeRequests) {
+  const PneumaticTool& t = pe->tool();
+  ThrowCandidate c = candidate(1.0);
+  const double v_max = pe->launch_model().exit_speed(t.max_pressure_bar, conditions(c, t.valve_ms_nominal));
+  c.release_velocity *= 1.3 * v_max;
+  try {
+    e->release_command(1.0, c);
+    ADD_FAILURE() << "an exit speed 1.3 x the maximum was accepted";
+  } catch (const Error& err) {
+    EXPECT_NE(std::string(err.what()).find("bar"), std::string::npos) << "should name the pressure: " << err.what();
+  }
+  ThrowCandidate moving = candidate(0.5 * v_max);
+  moving.qd[0] = 0.2;
+  EXPECT_THROW(e->release_command(1.0, moving), Error) << "a static release must refuse a moving arm";
+  ThrowCandidate ok = candidate(0.5 * v_max);
+  EXPECT_THROW(pe->push_command(1.0, ok, t.valve_ms_max * 1.5 + 1), Error);
+  EXPECT_THROW(pe->push_command(1.0, ok, t.valve_ms_min * 0.5), Error);
+  EXPECT_THROW(pe->push_command(-1.0, ok, t.valve_ms_nominal), Error);
 }

@@ -11,7 +11,7 @@
 
 #include "throwkit/config.hpp"
 #include "throwkit/planner.hpp"
-#include "throwkit_pneumatic/pneumatic.hpp"
+#include "throwkit_pneumatic/tool.hpp"
 #include "throwkit/registry.hpp"
 #include "throwkit/setup.hpp"
 #include "throwkit/simulator.hpp"

@@ -1,5 +1,5 @@
 // Learned launch model: ridge regression on standardised polynomial features, fitted from a throw
-// log with a seeded train / validation / test split (see pneumatic.hpp).
+// log with a seeded train / validation / test split (see throwkit_pneumatic/launch_model.hpp).
 #include <Eigen/Cholesky>
 #include <Eigen/Dense>
 #include <algorithm>
@@ -10,7 +10,7 @@
 #include <random>
 
 #include "throwkit/error.hpp"
-#include "throwkit_pneumatic/pneumatic.hpp"
+#include "throwkit_pneumatic/launch_model.hpp"
 
 namespace throwkit {
 

@@ -1,6 +1,9 @@
-// Static-release (pneumatic) planning: choose a reachable static tool pose by damped least-squares
-// IK, shoot the exit speed the flight model asks for, invert the launch model for the pressure,
-// reach the pose with the configured trajectory generator, verify and collision-check.
+// Static-release (pneumatic) planning: choose a reachable static tool pose by tool-axis IK, shoot
+// the exit speed the flight model asks for, invert the launch model for the pressure, reach the
+// pose with the configured trajectory generator, verify and collision-check (see
+// throwkit_pneumatic/plan.hpp).
+#include "throwkit_pneumatic/plan.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
@@ -13,10 +16,11 @@
 #include "throwkit/brt.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/flight_model.hpp"
-#include "throwkit_pneumatic/pneumatic.hpp"
 #include "throwkit/robot_model.hpp"
 #include "throwkit/setup.hpp"
 #include "throwkit/yaml_reader.hpp"
+#include "throwkit_pneumatic/launcher.hpp"
+#include "throwkit_pneumatic/tool_axis_ik.hpp"
 
 namespace throwkit {
 
@@ -31,63 +35,9 @@ std::string num(double v, int prec = 3) {
   os << std::fixed << v;
   return os.str();
 }
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kMaxShotSpeed = 30.0;  // m/s: exit speeds searched (the tool's limit is the pressure)
 }  // namespace
-
-// ----------------------------------------------------------------------------------------- IK
-ToolAxisIk solve_tool_axis_ik(const RobotModel& model, RobotWorkspace& ws, const Eigen::Vector3d& point,
-                              const Eigen::Vector3d& axis_in, double offset, const Eigen::VectorXd& seed,
-                              int max_iterations, double damping) {
-  const int n = model.dof();
-  if (seed.size() < n) throw Error("solve_tool_axis_ik: seed has " + std::to_string(seed.size()) + " entries");
-  require_finite(point, "IK target point");
-  require_finite(axis_in, "IK target axis");
-  if (!(axis_in.norm() > 1e-9)) throw Error("solve_tool_axis_ik: zero axis");
-  const Eigen::Vector3d axis = axis_in.normalized();
-  const Eigen::VectorXd lo = model.limits.q_min.array() + 1e-4, hi = model.limits.q_max.array() - 1e-4;
-  ToolAxisIk r;
-  r.q = seed.head(n).cwiseMax(lo).cwiseMin(hi);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, n);
-  Eigen::Matrix<double, 5, Eigen::Dynamic> A(5, n);
-  Eigen::Matrix<double, 5, 1> e;
-  for (int it = 0; it <= max_iterations; ++it) {
-    jacobian(model, ws, r.q, J);
-    const Eigen::Vector3d z = ws.tool.linear().col(2);
-    const Eigen::Vector3d c = ws.tool.translation() + offset * z;
-    const Eigen::Vector3d ep = point - c;
-    Eigen::Vector3d er = z.cross(axis);
-    const double ang = std::atan2(er.norm(), z.dot(axis));
-    if (er.norm() > 1e-12) er *= ang / er.norm();
-    else if (z.dot(axis) < 0) er = ws.tool.linear().col(0) * M_PI;  // antiparallel: turn about x
-    r.position_error = ep.norm();
-    r.angle_error = ang;
-    r.iterations = it;
-    if (r.position_error < 1e-6 && r.angle_error < 1e-6) {
-      r.ok = true;
-      return r;
-    }
-    if (it == max_iterations) break;
-    // Two directions normal to z carry the axis error; rotation about z is free.
-    const Eigen::Vector3d e1 = ws.tool.linear().col(0), e2 = ws.tool.linear().col(1);
-    A.topRows<3>() = J.topRows<3>() - skew(offset * z) * J.bottomRows<3>();
-    A.row(3) = e1.transpose() * J.bottomRows<3>();
-    A.row(4) = e2.transpose() * J.bottomRows<3>();
-    e << ep, e1.dot(er), e2.dot(er);
-    const Eigen::Matrix<double, 5, 5> H = A * A.transpose() + damping * damping * Eigen::Matrix<double, 5, 5>::Identity();
-    Eigen::VectorXd dq = A.transpose() * H.ldlt().solve(e);
-    const double big = dq.cwiseAbs().maxCoeff();
-    if (big > 0.2) dq *= 0.2 / big;
-    r.q = (r.q + dq).cwiseMax(lo).cwiseMin(hi);
-  }
-  r.ok = r.position_error < 1e-5 && r.angle_error < 1e-4;
-  return r;
-}
 
 // ------------------------------------------------------------------------------------ options
 PneumaticPlanOptions read_pneumatic_plan_options(const YamlReader& r) {
@@ -191,19 +141,14 @@ struct PoseChoice {
 
 }  // namespace
 
-ThrowPlan PneumaticEffector::do_plan_static_release(const Setup& setup, const ThrowQuery& query,
-                                                   const PlannerOptions& options) const {
-  return plan_pneumatic(setup, query, *this, pneumatic_plan_options(plan_options(), options));
-}
-
-ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const PneumaticEffector& effector,
+ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const PneumaticLauncher& launcher,
                          const PneumaticPlanOptions& opt) {
   const auto t_start = Clock::now();
   const RobotModel& m = setup.robot;
   const int na = m.dof(), n = m.total_dof();
   if (!setup.flight || !setup.trajectory)
     throw Error("plan_pneumatic: the setup has no flight or trajectory plugin loaded");
-  const PneumaticEffector* pe = &effector;
+  const PneumaticLauncher* pe = &launcher;
   const PneumaticTool& tool = pe->tool();
   const LaunchModel& launch = pe->launch_model();
   ThrowPlan plan;
@@ -458,7 +403,7 @@ ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const Pneu
     cand.release_velocity = v_exit;
     cand.predicted_landing = lc.landing;
     cand.speed_margin = launch.exit_speed(tool.max_pressure_bar, cond_at(valve, cup_a.z(), pitch)) - sh.speed;
-    cand.source = pe->alias();
+    cand.source = pe->name();
     if (m.base.present) cand.base_pose = query.base_pose;
     tt = Clock::now();
     bool ok = true;
@@ -531,7 +476,7 @@ ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const Pneu
   plan.predicted_landing = best_landing.landing;
   plan.command = pe->push_command(t_rel, best_cand, best_valve);
   if (std::abs(plan.command.pressure_bar - best_pressure) > 1e-6 * std::max(1.0, best_pressure))
-    throw Error("plan_pneumatic: effector '" + pe->alias() + "' commands " + num(plan.command.pressure_bar, 6) +
+    throw Error("plan_pneumatic: effector '" + pe->name() + "' commands " + num(plan.command.pressure_bar, 6) +
                 " bar, its launch model's inverse gave " + num(best_pressure, 6) + " bar");
   plan.timing_ms["total"] = ms_since(t_start);
   return plan;

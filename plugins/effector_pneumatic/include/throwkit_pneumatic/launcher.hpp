@@ -1,0 +1,65 @@
+#pragma once
+// PneumaticLauncher: the pneumatic tool as configured by effector/pneumatic's params (its tool,
+// launch model and planning options) and the push command they imply. The plugin is a thin
+// adaptor over it; tests and applications build one from the same params.
+//
+// Parameters (all optional):
+//   tool: ../tools/unipi_pneumatic_tool.yaml   # tool YAML (tool.hpp); default: built-in defaults
+//   launch_model: physics      # physics | learned
+//   # learned only:
+//   log: ../data/pneumatic/synthetic_throw_log.csv   # throw log CSV (read_throw_log)
+//   log_object: pollen_filter  # rows used (default: the context object's name)
+//   degree: 2                  # polynomial degree 1..3
+//   split: [0.70, 0.15]        # train and validation shares (test: the rest)
+//   seed: 1                    # shuffle before the split
+//   planning: {radius_range: [0.3, 0.8], radius_step: 0.05, height_range: [0.0, 0.9],
+//              height_step: 0.1, pitch_range_deg: [0, 60], pitch_step_deg: 5, valve_steps: 5,
+//              max_trajectories: 16, enough: 4, settle_time: 0.1}   # plan.hpp
+//
+// Thread-safety: immutable after construction; const methods may be called concurrently.
+#include <memory>
+#include <string>
+
+#include "throwkit/plan.hpp"
+#include "throwkit/plugin.hpp"
+#include "throwkit_pneumatic/launch_model.hpp"
+#include "throwkit_pneumatic/plan.hpp"
+#include "throwkit_pneumatic/tool.hpp"
+
+namespace throwkit {
+
+class PneumaticLauncher {
+ public:
+  /// Reads `params` strictly (unknown keys and bad values are throwkit::Errors naming the file and
+  /// key; a learned model is fitted here). ctx.object is required (mass, name); ctx.robot is used,
+  /// when set, to place the cup from a candidate's q. `name` prefixes error messages.
+  PneumaticLauncher(const YamlReader& params, const PluginContext& ctx, std::string name = "effector/pneumatic");
+
+  const std::string& name() const { return name_; }
+  const PneumaticTool& tool() const { return tool_; }
+  const LaunchModel& launch_model() const { return *model_; }
+  /// Planning options given with params.planning (default-constructed if none).
+  const PneumaticPlanOptions& plan_options() const { return plan_; }
+
+  /// The "pneumatic_push" that makes the object leave at `release_time` (s) with exit velocity
+  /// candidate.release_velocity (m/s) after a valve opening of `valve_ms` (ms): the pressure is the
+  /// launch model's inverse under the cup's height above candidate.predicted_landing and its pitch;
+  /// command_time = release_time - the tool's nominal delay; tool_pose = cup (x, y, z, roll, pitch,
+  /// yaw). The cup comes from candidate.q by forward kinematics when the robot is known and q has
+  /// its DoFs, else it sits at release_position facing the velocity.
+  /// Throws throwkit::Error when release_time is negative or not finite, valve_ms lies outside the
+  /// tool's valve_ms_range, the arm is not still (|qd| > 1e-9), the velocity is more than 0.01 rad
+  /// off the tool axis, or the pressure lies outside the launch model's range (naming the pressure
+  /// it would need).
+  ReleaseCommand push_command(double release_time, const ThrowCandidate& candidate, double valve_ms) const;
+
+ private:
+  std::string name_;
+  PneumaticTool tool_;
+  ObjectModel object_;
+  const RobotModel* robot_ = nullptr;
+  std::shared_ptr<const LaunchModel> model_;
+  PneumaticPlanOptions plan_;
+};
+
+}  // namespace throwkit
