@@ -406,6 +406,33 @@ INSTANTIATE_TEST_SUITE_P(Configs, PneumaticPlan,
                                                                                                : "dishwasher";
                          });
 
+// The tool's flight is the setup's flight plugin: the plan's predicted landing is its release
+// state flown by setup.flight (exactly), and a drag-free flight plugin changes the launch (less
+// exit speed for the same target) while landing the object just as well in the box.
+TEST(PneumaticPlanFlight, FliesWithTheConfiguredFlightModel) {
+  if (!plugins_available()) GTEST_SKIP() << "effector/pneumatic plugin not built";
+  double speed[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    Config cfg = load_config(src("configs/panda_pneumatic_dishwasher.yaml"));
+    if (k == 1) cfg.flight = PluginSpec{"flight/gravity", YAML::Node(), cfg.file + ": plugins.flight"};
+    auto s = make_setup(cfg, SetupOptions{.build_brt = false, .progress = false});
+    ThrowQuery q;
+    q.box = cfg.env.box;
+    q.box.center = *cfg.default_target;
+    q.current = JointState::zeros(s->robot.total_dof());
+    q.current.q = 0.5 * (s->robot.limits.q_min + s->robot.limits.q_max);
+    const ThrowPlan p = s->effector->plan_static_release(*s, q, PlannerOptions{});
+    ASSERT_TRUE(p.feasible) << cfg.flight.alias << ": " << p.reason;
+    const LandingCheck lc = check_landing(*s->flight, s->object, p.box, p.release.position, p.release.velocity);
+    EXPECT_TRUE(lc.in_box) << cfg.flight.alias;
+    EXPECT_EQ(lc.landing, p.predicted_landing) << cfg.flight.alias;
+    EXPECT_LT((lc.landing.head<2>() - p.box.center.head<2>()).norm(), 0.01) << cfg.flight.alias;
+    speed[k] = p.release.velocity.norm();
+  }
+  std::printf("exit speed with flight/drag %.4f m/s, flight/gravity %.4f m/s\n", speed[0], speed[1]);
+  EXPECT_GT(speed[0], speed[1] + 0.05) << "air drag needs a faster launch";
+}
+
 TEST(PneumaticPlanLearned, LearnedModelPlansWithinTheLogsNoise) {
   if (!plugins_available()) GTEST_SKIP() << "effector/pneumatic plugin not built";
   const std::string log = src("data/pneumatic/synthetic_throw_log.csv");
