@@ -1,12 +1,13 @@
 // `throwkit fit-launch --log F.csv [--object NAME] [--target exit_speed|distance] [--degree 2]
 //                     [--split 0.7,0.15] [--seed 1] [--json]`
 //   Fits the learned launch model of the pneumatic tool (ridge regression on polynomial features,
-//   throwkit_pneumatic/launch_model.hpp) per object of a throw log and reports train / validation / test RMSE.
+//   throwkit_pneumatic/launch_model.hpp) per object of a throw log and reports train / validation /
+//   test RMSE.
 // `throwkit make-throw-log --out F.csv [--tool T.yaml] [--objects a.yaml,b.yaml] [--rows 120]
 //                         [--seed 7] [--speed-noise 0.05] [--distance-noise 0.03]`
 //   Writes a SYNTHETIC throw log: the physics launch model plus Gaussian noise (seeded), the
-//   distance flown with quadratic drag (RK4, 1 ms). data/pneumatic/synthetic_throw_log.csv was
-//   made by this command with its defaults.
+//   distance flown with quadratic drag (RK4, 1 ms, independent of the flight plugins). With its
+//   defaults it writes data/pneumatic/synthetic_throw_log.csv byte for byte.
 #include <algorithm>
 #include <filesystem>
 #include <iomanip>

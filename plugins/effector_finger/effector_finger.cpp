@@ -12,7 +12,9 @@
 // so command_time + expected_delay == t_release. The command time is on the trajectory's clock
 // and may be negative when the release comes earlier than the nominal delay after the start: the
 // command cannot then be sent in time, and the caller (the planner) must reject or retime the plan
-// (command_time >= 0). Robustness to the whole window is the release issue's, not this plugin's.
+// (command_time >= 0). The plugin does not check the trajectory against the delay window.
+// plan_static_release() is refused (capabilities: moving_release and delay_window only).
+// Thread-safety: immutable after configure(); const methods may be called concurrently.
 #include <cmath>
 #include <string>
 #include <throwkit/end_effector.hpp>

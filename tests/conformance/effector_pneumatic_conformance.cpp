@@ -4,8 +4,9 @@
 // not declare static_release.
 //   - it does not also declare a moving release, and refuses a release command for a moving arm;
 //   - plan_static_release() refuses malformed input with a throwkit::Error;
-//   - a feasible plan is still at release, its command leaves the object at the release time, and
-//     its trajectory passes the verifier; an infeasible one has a reason.
+//   - the plan's status is ok exactly when it is feasible; a feasible plan is still at release,
+//     its command leaves the object at the release time, and its trajectory passes the verifier;
+//     an infeasible one has a reason.
 // Checks that depend on a plugin's own launch model (effector/pneumatic's pressure, valve time and
 // voltage ranges) are its unit tests' (tests/unit/test_pneumatic.cpp).
 #include <Eigen/Geometry>
@@ -90,6 +91,7 @@ TEST_P(EffectorStaticReleasePlanning, RefusesMalformedInput) {
 // its trajectory passes the verifier; an infeasible one says why.
 TEST_P(EffectorStaticReleasePlanning, PlansAStillVerifiedRelease) {
   const ThrowPlan p = e->plan_static_release(*s, q, PlannerOptions{});
+  EXPECT_EQ(p.status == PlanStatus::ok, p.feasible) << "status " << to_string(p.status) << " with feasible = " << p.feasible;
   if (!p.feasible) {
     EXPECT_FALSE(p.reason.empty()) << "an infeasible plan needs a reason";
     GTEST_SKIP() << "the config's target is infeasible for " << GetParam().alias << ": " << p.reason;

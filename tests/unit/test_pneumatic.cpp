@@ -351,6 +351,7 @@ TEST_P(PneumaticPlan, LandsInTheBoxWithAnInRangePressure) {
   const throwkit::Setup& s = *r.setup;
   const ThrowPlan& p = r.plan;
   ASSERT_TRUE(p.feasible) << p.reason;
+  EXPECT_EQ(p.status, PlanStatus::ok);
   const PneumaticTool t = repo_tool();
   EXPECT_EQ(p.command.kind, "pneumatic_push");
   EXPECT_GE(p.command.pressure_bar, 0.0);
@@ -460,9 +461,35 @@ TEST(PneumaticPlanLimits, TooWeakToolIsInfeasibleNamingThePressure) {
   std::ofstream(f) << "max_pressure_bar: 0.3\nvalve_ms_range: [50, 60]\nvalve_ms_nominal: 60\n";
   Planned r = plan_config("configs/panda_pneumatic_dishwasher.yaml", "{tool: " + f.string() + "}");
   EXPECT_FALSE(r.plan.feasible);
+  EXPECT_EQ(r.plan.status, PlanStatus::no_candidate) << to_string(r.plan.status);
   EXPECT_NE(r.plan.reason.find("bar"), std::string::npos) << r.plan.reason;
   EXPECT_NE(r.plan.reason.find("0.3 bar"), std::string::npos) << r.plan.reason;
   std::printf("reason: %s\n", r.plan.reason.c_str());
+}
+
+// Targets out of the tool's range: too far for any exit speed searched (drag caps the range), or
+// closer than every pose of the grid (a too weak tool: TooWeakToolIsInfeasibleNamingThePressure).
+// No pose gives an in-range launch: no_candidate, with a reason saying why.
+TEST(PneumaticPlanLimits, OutOfRangeTargetsHaveNoCandidate) {
+  if (!plugins_available()) GTEST_SKIP() << "effector/pneumatic plugin not built";
+  Config cfg = load_config(src("configs/panda_pneumatic_pollen.yaml"));
+  auto s = make_setup(cfg, SetupOptions{.build_brt = false, .progress = false});
+  ThrowQuery q;
+  q.box = cfg.env.box;
+  q.current = JointState::zeros(s->robot.total_dof());
+  q.current.q = 0.5 * (s->robot.limits.q_min + s->robot.limits.q_max);
+  q.box.center = Eigen::Vector3d(25.0, 2.0, -0.2);
+  const ThrowPlan far = s->effector->plan_static_release(*s, q, PlannerOptions{});
+  EXPECT_FALSE(far.feasible);
+  EXPECT_EQ(far.status, PlanStatus::no_candidate) << to_string(far.status) << ": " << far.reason;
+  EXPECT_NE(far.reason.find("no static tool pose gives an in-range launch"), std::string::npos) << far.reason;
+  EXPECT_NE(far.reason.find("cannot reach it"), std::string::npos) << far.reason;
+  q.box.center = Eigen::Vector3d(0.2, 0.1, -0.2);
+  const ThrowPlan near = s->effector->plan_static_release(*s, q, PlannerOptions{});
+  EXPECT_FALSE(near.feasible);
+  EXPECT_EQ(near.status, PlanStatus::no_candidate) << to_string(near.status) << ": " << near.reason;
+  EXPECT_NE(near.reason.find("behind every pose"), std::string::npos) << near.reason;
+  std::printf("far: %s\nnear: %s\n", far.reason.c_str(), near.reason.c_str());
 }
 
 // The checked entry point refuses malformed input before planning, naming what is wrong.
@@ -512,6 +539,26 @@ TEST(PneumaticPlanInput, PlanStaticReleaseRefusesBadInput) {
   refuses(q, po, "no trajectory plugin", "trajectory", no_traj.get());
   // The valid query plans.
   EXPECT_TRUE(e.plan_static_release(*s, q, po).feasible);
+}
+
+// Every motion reaches the checking plugins and collides (a mounting-surface clearance no pose
+// keeps): the furthest stage reached is the check, so none_collision_free, with the FCL tally.
+TEST(PneumaticPlanLimits, EveryPoseCollidingIsNoneCollisionFree) {
+  if (!plugins_available()) GTEST_SKIP() << "effector/pneumatic plugin not built";
+  Config cfg = load_config(src("configs/panda_pneumatic_dishwasher.yaml"));
+  cfg.env.mounting.clearance = 0.5;
+  auto s = make_setup(cfg, SetupOptions{.build_brt = false, .progress = false});
+  ThrowQuery q;
+  q.box = cfg.env.box;
+  q.box.center = *cfg.default_target;
+  q.current = JointState::zeros(s->robot.total_dof());
+  q.current.q = 0.5 * (s->robot.limits.q_min + s->robot.limits.q_max);
+  const ThrowPlan p = s->effector->plan_static_release(*s, q, PlannerOptions{});
+  EXPECT_FALSE(p.feasible);
+  EXPECT_EQ(p.status, PlanStatus::none_collision_free) << to_string(p.status) << ": " << p.reason;
+  EXPECT_NE(p.reason.find("none verified"), std::string::npos) << p.reason;
+  EXPECT_NE(p.reason.find("rejected by feasibility/fcl"), std::string::npos) << p.reason;
+  std::printf("reason: %s\n", p.reason.c_str());
 }
 
 // ------------------------------------------------------------------------------- plugin

@@ -52,8 +52,11 @@ void LearnedLaunchModel::features(const double* x, double* out) const {
   }
 }
 
-LearnedLaunchModel LearnedLaunchModel::fit(const std::vector<ThrowLogRow>& all, const LearnedFitOptions& opt,
-                                           const std::string& source) {
+namespace {
+// The rows the fit uses (opt.object's, or all), after checking the options; throws
+// throwkit::Error naming `source` for bad options, fewer than 10 rows or a missing target value.
+std::vector<ThrowLogRow> fit_rows(const std::vector<ThrowLogRow>& all, const LearnedFitOptions& opt,
+                                  const std::string& source) {
   if (opt.target != "exit_speed" && opt.target != "distance")
     throw Error(source + ": learned launch model target '" + opt.target + "' must be exit_speed or distance");
   if (opt.degree < 1 || opt.degree > 3)
@@ -74,7 +77,76 @@ LearnedLaunchModel LearnedLaunchModel::fit(const std::vector<ThrowLogRow>& all, 
     if (!std::isfinite(speed ? r.exit_speed : r.distance))
       throw Error(source + ":" + std::to_string(r.line) + ": no " + (speed ? "exit_speed_mps" : "distance_m") +
                   " value for the learned model's target");
+  return rows;
+}
 
+// Row indices of the train / validation / test sets: a seeded shuffle of 0..n-1, cut by the shares.
+struct Split {
+  std::vector<int> train, validation, test;
+};
+Split split_rows(int n, const LearnedFitOptions& opt, const std::string& source) {
+  std::vector<int> idx(n);
+  std::iota(idx.begin(), idx.end(), 0);
+  std::mt19937 rng(opt.seed);
+  std::shuffle(idx.begin(), idx.end(), rng);
+  const int ntr = std::max(1, static_cast<int>(std::lround(opt.train * n)));
+  const int nva = std::max(1, static_cast<int>(std::lround(opt.validation * n)));
+  if (n - ntr - nva < 1) throw Error(source + ": too few rows for a test set");
+  auto subset = [&](int b, int e) { return std::vector<int>(idx.begin() + b, idx.begin() + e); };
+  return {subset(0, ntr), subset(ntr, ntr + nva), subset(ntr + nva, n)};
+}
+
+Eigen::VectorXd select(const Eigen::VectorXd& y, const std::vector<int>& rows) {
+  Eigen::VectorXd t(rows.size());
+  for (size_t k = 0; k < rows.size(); ++k) t[k] = y[rows[k]];
+  return t;
+}
+
+// Ridge solution on design A (intercept column 0 not penalised), lambda scaled by the row count.
+Eigen::VectorXd ridge(const Eigen::MatrixXd& A, const Eigen::VectorXd& y, double lambda) {
+  Eigen::MatrixXd H = A.transpose() * A;
+  for (int j = 1; j < A.cols(); ++j) H(j, j) += lambda * static_cast<int>(A.rows());
+  return Eigen::VectorXd(H.ldlt().solve(A.transpose() * y));
+}
+
+double rmse(const Eigen::MatrixXd& A, const Eigen::VectorXd& t, const Eigen::VectorXd& b) {
+  return std::sqrt((A * b - t).squaredNorm() / static_cast<double>(t.size()));
+}
+}  // namespace
+
+// Standardise on the training rows (constant columns keep scale 1).
+void LearnedLaunchModel::standardise(const Eigen::MatrixXd& X, const std::vector<int>& train) {
+  const int ntr = static_cast<int>(train.size());
+  mean_ = Eigen::VectorXd::Zero(nin_);
+  scale_ = Eigen::VectorXd::Ones(nin_);
+  for (int j = 0; j < nin_; ++j) {
+    double s = 0, s2 = 0;
+    for (int i : train) s += X(i, j);
+    const double mu = s / ntr;
+    for (int i : train) s2 += (X(i, j) - mu) * (X(i, j) - mu);
+    const double sd = std::sqrt(s2 / ntr);
+    mean_[j] = mu;
+    scale_[j] = sd > 1e-12 ? sd : 1.0;
+  }
+}
+
+Eigen::MatrixXd LearnedLaunchModel::design(const Eigen::MatrixXd& X, const std::vector<int>& rows) const {
+  const int F = static_cast<int>(monomials_.size()) + 1;
+  Eigen::MatrixXd A(rows.size(), F);
+  Eigen::VectorXd f(F);
+  for (size_t k = 0; k < rows.size(); ++k) {
+    double x[5];
+    for (int j = 0; j < nin_; ++j) x[j] = X(rows[k], j);
+    features(x, f.data());
+    A.row(k) = f.transpose();
+  }
+  return A;
+}
+
+LearnedLaunchModel LearnedLaunchModel::fit(const std::vector<ThrowLogRow>& all, const LearnedFitOptions& opt,
+                                           const std::string& source) {
+  const std::vector<ThrowLogRow> rows = fit_rows(all, opt, source);
+  const bool speed = opt.target == "exit_speed";
   LearnedLaunchModel m;
   // The log has no mass column: with several objects the object's index is a fifth input.
   m.nin_ = opt.object.empty() ? 5 : 4;
@@ -93,75 +165,28 @@ LearnedLaunchModel LearnedLaunchModel::fit(const std::vector<ThrowLogRow>& all, 
     if (m.nin_ == 5) X(i, 4) = std::find(names.begin(), names.end(), r.object) - names.begin();
     y[i] = speed ? r.exit_speed : r.distance;
   }
-  // Split (seeded shuffle).
-  std::vector<int> idx(N);
-  std::iota(idx.begin(), idx.end(), 0);
-  std::mt19937 rng(opt.seed);
-  std::shuffle(idx.begin(), idx.end(), rng);
-  const int ntr = std::max(1, static_cast<int>(std::lround(opt.train * N)));
-  const int nva = std::max(1, static_cast<int>(std::lround(opt.validation * N)));
-  const int nte = N - ntr - nva;
-  if (nte < 1) throw Error(source + ": too few rows for a test set");
-  auto subset = [&](int b, int e) { return std::vector<int>(idx.begin() + b, idx.begin() + e); };
-  const auto tr = subset(0, ntr), va = subset(ntr, ntr + nva), te = subset(ntr + nva, N);
-
-  // Standardise on the training rows (constant columns keep scale 1).
-  m.mean_ = Eigen::VectorXd::Zero(m.nin_);
-  m.scale_ = Eigen::VectorXd::Ones(m.nin_);
-  for (int j = 0; j < m.nin_; ++j) {
-    double s = 0, s2 = 0;
-    for (int i : tr) s += X(i, j);
-    const double mu = s / ntr;
-    for (int i : tr) s2 += (X(i, j) - mu) * (X(i, j) - mu);
-    const double sd = std::sqrt(s2 / ntr);
-    m.mean_[j] = mu;
-    m.scale_[j] = sd > 1e-12 ? sd : 1.0;
-  }
+  const Split sp = split_rows(N, opt, source);
+  m.standardise(X, sp.train);
   m.monomials_ = monomials(m.nin_, opt.degree);
-  const int F = static_cast<int>(m.monomials_.size()) + 1;
-  auto design = [&](const std::vector<int>& rowsel) {
-    Eigen::MatrixXd A(rowsel.size(), F);
-    Eigen::VectorXd f(F);
-    for (size_t k = 0; k < rowsel.size(); ++k) {
-      double x[5];
-      for (int j = 0; j < m.nin_; ++j) x[j] = X(rowsel[k], j);
-      m.features(x, f.data());
-      A.row(k) = f.transpose();
-    }
-    return A;
-  };
-  auto target = [&](const std::vector<int>& rowsel) {
-    Eigen::VectorXd t(rowsel.size());
-    for (size_t k = 0; k < rowsel.size(); ++k) t[k] = y[rowsel[k]];
-    return t;
-  };
-  const Eigen::MatrixXd Atr = design(tr), Ava = design(va), Ate = design(te);
-  const Eigen::VectorXd ytr = target(tr), yva = target(va), yte = target(te);
-  auto solve = [&](double lambda) {
-    Eigen::MatrixXd H = Atr.transpose() * Atr;
-    for (int j = 1; j < F; ++j) H(j, j) += lambda * ntr;  // intercept not penalised
-    return Eigen::VectorXd(H.ldlt().solve(Atr.transpose() * ytr));
-  };
-  auto rmse = [](const Eigen::MatrixXd& A, const Eigen::VectorXd& t, const Eigen::VectorXd& b) {
-    return std::sqrt((A * b - t).squaredNorm() / static_cast<double>(t.size()));
-  };
+  const Eigen::MatrixXd Atr = m.design(X, sp.train), Ava = m.design(X, sp.validation), Ate = m.design(X, sp.test);
+  const Eigen::VectorXd ytr = select(y, sp.train), yva = select(y, sp.validation), yte = select(y, sp.test);
   double best = INFINITY, best_lambda = opt.lambdas.front();
   for (double l : opt.lambdas) {
     if (!(l >= 0) || !std::isfinite(l)) throw Error(source + ": ridge lambda " + std::to_string(l) + " must be >= 0");
-    const double e = rmse(Ava, yva, solve(l));
+    const double e = rmse(Ava, yva, ridge(Atr, ytr, l));
     if (e < best) {
       best = e;
       best_lambda = l;
     }
   }
-  m.beta_ = solve(best_lambda);
+  m.beta_ = ridge(Atr, ytr, best_lambda);
   FitReport& rep = m.report_;
   rep.object = opt.object.empty() ? "(all)" : opt.object;
   rep.target = opt.target;
-  rep.n_train = ntr;
-  rep.n_validation = nva;
-  rep.n_test = nte;
-  rep.features = F;
+  rep.n_train = static_cast<int>(sp.train.size());
+  rep.n_validation = static_cast<int>(sp.validation.size());
+  rep.n_test = static_cast<int>(sp.test.size());
+  rep.features = static_cast<int>(Atr.cols());
   rep.degree = opt.degree;
   rep.lambda = best_lambda;
   rep.rmse_train = rmse(Atr, ytr, m.beta_);
@@ -170,7 +195,7 @@ LearnedLaunchModel LearnedLaunchModel::fit(const std::vector<ThrowLogRow>& all, 
   rep.max_abs_test = (Ate * m.beta_ - yte).cwiseAbs().maxCoeff();
   rep.pressure_min = INFINITY;
   rep.pressure_max = -INFINITY;
-  for (int i : tr) {
+  for (int i : sp.train) {
     rep.pressure_min = std::min(rep.pressure_min, X(i, 0));
     rep.pressure_max = std::max(rep.pressure_max, X(i, 0));
   }

@@ -101,6 +101,8 @@ class LearnedLaunchModel final : public LaunchModel {
 
  private:
   void features(const double* x, double* out) const;
+  void standardise(const Eigen::MatrixXd& X, const std::vector<int>& train);
+  Eigen::MatrixXd design(const Eigen::MatrixXd& X, const std::vector<int>& rows) const;
   int nin_ = 4;
   std::vector<std::vector<int>> monomials_;  // exponent vectors
   Eigen::VectorXd mean_, scale_, beta_;

@@ -40,8 +40,13 @@ PneumaticPlanOptions pneumatic_plan_options(const PneumaticPlanOptions& base, co
 /// the push. Uses setup.robot, setup.object, setup.flight (shooting and landing), setup.brt (when
 /// set, as a bracket hint), setup.trajectory and the checking plugins of setup.feasibility.
 /// Infeasible queries return feasible = false with a reason (e.g. the pressure needed when every
-/// pose needs more than the tool's maximum). Throws throwkit::Error when the setup has no flight or
-/// trajectory plugin or the query is malformed (checked_query).
+/// pose needs more than the tool's maximum) and a status: no_candidate when no grid pose has an
+/// exit speed with an in-range pressure or every pose fails IK or the launch from the reached pose;
+/// else by the furthest stage any pose reached: none_collision_free (a checking plugin),
+/// none_within_limits (trajectory generation or the verifier), none_landing (the landing check).
+/// Throws throwkit::Error when the setup has no flight or trajectory plugin or the query is
+/// malformed (checked_query). Thread-safety: the search state is per call (its own workspace);
+/// concurrent calls are safe when the setup's plugins are.
 ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const PneumaticLauncher& launcher,
                          const PneumaticPlanOptions& opt);
 
