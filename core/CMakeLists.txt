@@ -1,5 +1,5 @@
 # throwkit::core — the library every plugin and the CLI link against.
-file(GLOB THROWKIT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB THROWKIT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/planner/*.cpp)
 add_library(throwkit_core SHARED ${THROWKIT_CORE_SOURCES})
 add_library(throwkit::core ALIAS throwkit_core)
 set_target_properties(throwkit_core PROPERTIES EXPORT_NAME core OUTPUT_NAME throwkit)

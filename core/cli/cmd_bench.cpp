@@ -82,8 +82,9 @@ CommandRegistration reg_bench(80, [](CLI::App& app) {
         double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         cpu.push_back(thread_cpu_ms() - c0);
         lat.push_back(ms);
-        for (const auto& [k, v] : p.timing_ms)
-          if (k != "total" && k != "hold_s") stages[k].push_back(v);
+        p.timing.for_each([&](std::string_view k, double v) {
+          if (k != "total") stages[std::string(k)].push_back(v);
+        });
         c0 = thread_cpu_ms();
         t0 = Clock::now();
         ThrowPlan pe = exhaustive.plan(q);

@@ -55,7 +55,7 @@ CommandRegistration reg_plan(40, [](CLI::App& app) {
                 << "  " << plan.command.kind << " command at t = " << plan.command.command_time << " s\n"
                 << "  trajectory " << plan.trajectory.duration() << " s including braking; " << plan.candidates
                 << " candidates, " << plan.trajectories << " trajectories computed, "
-                << plan.timing_ms["total"] << " ms\n";
+                << plan.timing.total << " ms\n";
     }
     if (!plan.feasible) {
       std::cerr << "throwkit: infeasible (" << to_string(plan.status) << "): " << plan.reason << "\n";

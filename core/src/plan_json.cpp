@@ -71,7 +71,9 @@ nlohmann::json plan_json(const ThrowPlan& p, const RobotModel& robot) {
   j["box_size"] = {p.box.size.x(), p.box.size.y()};
   j["candidates"] = p.candidates;
   j["trajectories_computed"] = p.trajectories;
-  j["timing_ms"] = p.timing_ms;
+  nlohmann::json timing = nlohmann::json::object();
+  p.timing.for_each([&](std::string_view stage, double ms) { timing[std::string(stage)] = ms; });
+  j["timing_ms"] = timing;
   if (!p.feasible) return j;
   j["release"] = {{"time", p.release.time},
                   {"q", vec(p.release.q)},
@@ -84,6 +86,7 @@ nlohmann::json plan_json(const ThrowPlan& p, const RobotModel& robot) {
                   {"window_covers_required", p.release.window_begin <= p.release.required_begin + 1e-12 &&
                                                  p.release.window_end >= p.release.required_end - 1e-12},
                   {"landing_spread", p.release.landing_spread},
+                  {"hold", p.release.hold},
                   {"gravity_following", p.release.gravity_following}};
   j["predicted_landing"] = vec3(p.predicted_landing);
   j["gripper_command_time"] = p.command.command_time;

@@ -281,7 +281,7 @@ ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const Pneu
         poses.push_back({rad, h, g, 0, 0, 0, key});
       }
   std::stable_sort(poses.begin(), poses.end(), [](const auto& a, const auto& b) { return a.key < b.key; });
-  plan.timing_ms["poses"] = ms_since(t0);
+  plan.timing.poses = ms_since(t0);
   double need_min = INFINITY;
   std::string need_reason, shot_reason;
   int shot_fail = 0, pressure_fail = 0, in_range = 0;
@@ -490,11 +490,11 @@ ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const Pneu
   }
   plan.trajectories = attempts;
   plan.candidates = in_range;
-  plan.timing_ms["launch"] = t_launch;
-  plan.timing_ms["ik"] = t_ik;
-  plan.timing_ms["trajectories"] = t_traj;
-  plan.timing_ms["verification"] = t_verify;
-  plan.timing_ms["checks"] = t_check;
+  plan.timing.launch = t_launch;
+  plan.timing.ik = t_ik;
+  plan.timing.trajectories = t_traj;
+  plan.timing.verification = t_verify;
+  plan.timing.checks = t_check;
   if (in_range == 0) {
     std::ostringstream os;
     os << "no static tool pose gives an in-range launch to (" << num(B.x()) << ", " << num(B.y()) << ", "
@@ -506,7 +506,7 @@ ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const Pneu
     if (shot_fail) os << (pressure_fail ? "; " : "") << shot_fail << " poses cannot reach it (first: " << shot_reason << ")";
     if (!pressure_fail && !shot_fail) os << "the pose grid is empty or the target is behind every pose";
     plan.reason = os.str();
-    plan.timing_ms["total"] = ms_since(t_start);
+    plan.timing.total = ms_since(t_start);
     return plan;
   }
   if (verified == 0) {
@@ -518,7 +518,7 @@ ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const Pneu
       first = false;
     }
     plan.reason = os.str();
-    plan.timing_ms["total"] = ms_since(t_start);
+    plan.timing.total = ms_since(t_start);
     return plan;
   }
 
@@ -538,7 +538,7 @@ ThrowPlan plan_pneumatic(const Setup& setup, const ThrowQuery& query, const Pneu
   if (std::abs(plan.command.pressure_bar - best_pressure) > 1e-6 * std::max(1.0, best_pressure))
     throw Error("plan_pneumatic: effector '" + pe->alias() + "' commands " + num(plan.command.pressure_bar, 6) +
                 " bar, its launch model's inverse gave " + num(best_pressure, 6) + " bar");
-  plan.timing_ms["total"] = ms_since(t_start);
+  plan.timing.total = ms_since(t_start);
   return plan;
 }
 

@@ -21,7 +21,7 @@ TEST_P(ShippedConfig, PlansItsDefaultTarget) {
   LandingCheck lc = check_landing(*setup->flight, setup->object, p.box, p.release.position, p.release.velocity);
   EXPECT_TRUE(lc.in_box) << "margin " << lc.margin;
   std::printf("%s: release %.3f s, speed %.2f m/s, %d candidates, %d trajectories, %.2f ms\n", GetParam().c_str(),
-              p.release.time, p.release.velocity.norm(), p.candidates, p.trajectories, p.timing_ms["total"]);
+              p.release.time, p.release.velocity.norm(), p.candidates, p.trajectories, p.timing.total);
 }
 
 INSTANTIATE_TEST_SUITE_P(Configs, ShippedConfig,

@@ -1,9 +1,10 @@
 #pragma once
 // ThrowPlan: the planner's result, JSON-serialisable (see to_json in plan_json.hpp).
 #include <Eigen/Core>
-#include <map>
-#include <optional>
+#include <cmath>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "throwkit/status.hpp"
@@ -24,6 +25,9 @@ struct ReleaseInfo {
   /// Largest distance between landing points of releases across the required window (m).
   double landing_spread = 0;
   bool gravity_following = false;  ///< the tool follows the object's free-flight arc around release
+  /// Time the start state is held before the motion (s): the release command has to precede the
+  /// motion otherwise (opening delay longer than the time to the throw). Included in `time`.
+  double hold = 0;
 };
 
 /// What the end effector must be told, and when.
@@ -35,6 +39,31 @@ struct ReleaseCommand {
   // pneumatic
   double pressure_bar = 0, valve_ms = 0;
   Eigen::VectorXd tool_pose;   ///< x, y, z, roll, pitch, yaw of the static tool (pneumatic)
+};
+
+/// Wall-clock time of each planning stage (ms). A stage the query did not reach is NaN (and left
+/// out of the plan JSON's "timing_ms").
+struct PlanTimings {
+  double proposals = NAN;     ///< the proposing feasibility plugins
+  double filters = NAN;       ///< release-state filters before any trajectory
+  double poses = NAN;         ///< static release: candidate tool poses
+  double launch = NAN;        ///< static release: launch solutions (pressure, valve time)
+  double ik = NAN;            ///< static release: inverse kinematics
+  double trajectories = NAN;  ///< trajectory generation (incl. the delay-robust construction)
+  double verification = NAN;  ///< the verifier
+  double checks = NAN;        ///< the checking plugins (e.g. collisions)
+  double total = NAN;         ///< the whole query
+  /// Calls f(name, ms) for each stage that ran, in name order (the JSON keys).
+  template <class F>
+  void for_each(F&& f) const {
+    const std::pair<const char*, double> all[] = {{"checks", checks}, {"filters", filters},
+                                                  {"ik", ik}, {"launch", launch},
+                                                  {"poses", poses}, {"proposals", proposals},
+                                                  {"total", total}, {"trajectories", trajectories},
+                                                  {"verification", verification}};
+    for (const auto& [name, ms] : all)
+      if (!std::isnan(ms)) f(std::string_view(name), ms);
+  }
 };
 
 /// How many candidates were rejected for one reason (stage, source, quantity, motion part), and
@@ -58,7 +87,7 @@ struct ThrowPlan {
   Eigen::Vector3d predicted_landing = Eigen::Vector3d::Zero();
   int candidates = 0;  ///< how many candidates were considered
   int trajectories = 0;  ///< how many trajectories were computed
-  std::map<std::string, double> timing_ms;
+  PlanTimings timing;
   Trajectory trajectory;
   double dt = 0.001;  ///< sampling step of the JSON trajectory (s)
 };

@@ -1,18 +1,28 @@
 #pragma once
-#include <limits>
-// Planner: box in, verified throw out (D4.5 section 2.4, Figure 6).
+// Planner: box in, verified throw out (D4.5 section 2.4, Figure 6). Planner::plan runs, in order
+// (core/src/planner/):
+//   proposals     every feasibility plugin that proposes gives release candidates (q, qd)
+//   prefilter     release state within the joint position and velocity limits; each candidate's
+//                 duration lower bound (duration_lower_bound); the search order (by that bound,
+//                 or by speed margin for cost: margin)
+//   search        per candidate: its motion (the configured generator with a braking tail, or,
+//                 robust, the gravity-following release), the release flown forward into the box
+//                 (check_landing), full verification (verify: every limit, torque, Cartesian
+//                 speed), the checking plugins (e.g. FCL along the whole trajectory); best-first by
+//                 duration (stop when no candidate left can beat the best verified one), or in
+//                 order with every candidate evaluated (exhaustive, margin, robust)
+//   finalise      the selected candidate's release, effector command and tolerated window
+// It never returns an unverified plan: an infeasible query returns status != ok (feasible =
+// false) with a reason and the rejection records. A static release (effector capability
+// static_release, e.g. the pneumatic tool) is planned by plan_pneumatic instead.
 //
-//   proposals (feasibility plugins that propose)
-//     -> cheap filters (joint limits, release flown forward lands in the box opening)
-//     -> order by a duration lower bound (per DoF: the least time with only the velocity and
-//        acceleration limits, min_time_double_integrator)
-//     -> trajectories (the configured generator), best-first: stop when the next candidate's
-//        lower bound cannot beat the best verified duration
-//     -> checks (feasibility plugins that check, e.g. FCL along the whole trajectory)
-//     -> full verification (verifier: every limit, torque, Cartesian speed)
-//     -> selection by cost -> ThrowPlan.
-// It never returns an unverified plan; an infeasible query returns feasible = false with a reason.
 // A Planner keeps the setup's offline data (BRT, hedgehog) loaded: construct once, query often.
+// Thread-safety: plan() and reachable_distance_range() use the Planner's own scratch workspace
+// and plugins' state; they are not safe to call concurrently on one Planner (although const).
+// Use one Planner per thread; they may share a Setup only if its plugins are safe to share (see
+// each plugin interface).
+#include <limits>
+#include <memory>
 #include <string>
 
 #include "throwkit/plan.hpp"
@@ -21,6 +31,10 @@
 #include "throwkit/verifier.hpp"
 
 namespace throwkit {
+
+namespace planning {
+struct PlannerWorkspace;
+}
 
 struct PlannerOptions {
   enum class Cost { ShortestDuration, LargestMargin };
@@ -102,10 +116,16 @@ double duration_lower_bound(const JointState& start, const Eigen::VectorXd& q,
 
 class Planner {
  public:
+  /// Keeps a reference to `setup` (it must outlive the Planner). Throws throwkit::Error when the
+  /// setup lacks a flight, trajectory or effector plugin, or (moving release) a proposer.
   Planner(const Setup& setup, PlannerOptions options);
+  ~Planner();
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
 
   /// Plans a throw. Throws throwkit::Error on malformed queries (wrong sizes, NaN, start outside
-  /// the joint limits); returns feasible = false with a reason when no verified throw exists.
+  /// the joint limits); otherwise returns the plan with its status (ok: a verified throw).
+  /// Not safe to call concurrently on one Planner (see above).
   ThrowPlan plan(const ThrowQuery& query) const;
 
   /// A query for a target with the robot at `start` (empty: config start_q or limits midpoint).
@@ -122,6 +142,7 @@ class Planner {
   const Setup& setup_;
   PlannerOptions opt_;
   KinematicLimits limits_;
+  std::unique_ptr<planning::PlannerWorkspace> ws_;  ///< scratch memory of plan() (one call at a time)
 };
 
 }  // namespace throwkit
