@@ -550,7 +550,7 @@ ThrowPlan StaticReleaseSearch::run(Clock::time_point t_start) {
   plan.dt = opt_.dt;
   auto t0 = Clock::now();
   std::vector<PoseChoice> poses = pose_grid();
-  plan.timing_ms["poses"] = ms_since(t0);
+  plan.timing.poses = ms_since(t0);
   make_seeds();
   for (PoseChoice& pc : poses) {
     if (attempts_ >= opt_.max_trajectories || verified_ >= opt_.enough) break;
@@ -561,14 +561,14 @@ ThrowPlan StaticReleaseSearch::run(Clock::time_point t_start) {
   }
   plan.trajectories = attempts_;
   plan.candidates = in_range_;
-  plan.timing_ms["launch"] = t_launch_;
-  plan.timing_ms["ik"] = t_ik_;
-  plan.timing_ms["trajectories"] = t_traj_;
-  plan.timing_ms["verification"] = t_verify_;
-  plan.timing_ms["checks"] = t_check_;
+  plan.timing.launch = t_launch_;
+  plan.timing.ik = t_ik_;
+  plan.timing.trajectories = t_traj_;
+  plan.timing.verification = t_verify_;
+  plan.timing.checks = t_check_;
   plan = in_range_ == 0 ? no_launch(std::move(plan)) : verified_ == 0 ? none_verified(std::move(plan))
                                                                        : finalise(std::move(plan));
-  plan.timing_ms["total"] = ms_since(t_start);
+  plan.timing.total = ms_since(t_start);
   return plan;
 }
 
