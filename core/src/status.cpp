@@ -8,14 +8,13 @@
 namespace throwkit {
 
 namespace {
-constexpr std::array<std::pair<PlanStatus, std::string_view>, 9> kPlanStatusNames{{
+constexpr std::array<std::pair<PlanStatus, std::string_view>, 8> kPlanStatusNames{{
     {PlanStatus::ok, "ok"},
     {PlanStatus::invalid_query, "invalid_query"},
     {PlanStatus::no_candidate, "no_candidate"},
     {PlanStatus::none_landing, "none_landing"},
     {PlanStatus::none_within_limits, "none_within_limits"},
     {PlanStatus::none_collision_free, "none_collision_free"},
-    {PlanStatus::window_not_covered, "window_not_covered"},
     {PlanStatus::budget_exhausted, "budget_exhausted"},
     {PlanStatus::command_before_start, "command_before_start"},
 }};

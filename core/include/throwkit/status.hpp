@@ -10,12 +10,12 @@ namespace throwkit {
 /// How a plan query ended. Exactly one value; `ok` is the only one with a trajectory.
 enum class PlanStatus {
   ok,                    ///< a verified throw
-  invalid_query,         ///< the query cannot be thrown at as posed (e.g. the box under the mounting surface)
+  invalid_query,         ///< the query cannot be thrown at as posed (reserved: no shipped planner returns it yet;
+                         ///< malformed queries throw throwkit::Error instead)
   no_candidate,          ///< the proposers found no release state for this target
   none_landing,          ///< every candidate's release, as its trajectory produces it, misses the box
   none_within_limits,    ///< every trajectory tried breaks a limit (generation or verification)
   none_collision_free,   ///< trajectories within limits exist, every one collides (checking plugins)
-  window_not_covered,    ///< delay-robust: no verified plan covers the effector's required window
   budget_exhausted,      ///< max_trajectories reached before any candidate was verified
   command_before_start,  ///< the release command would have to precede the trajectory while moving
 };
