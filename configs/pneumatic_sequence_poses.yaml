@@ -2,7 +2,7 @@
 # `pose.YAML` of DARKO D4.5 section 3.2, which holds "the Cartesian pose of the pneumatic tool, the
 # one of the object and the one for throwing". Ours gives the tool and object poses; the throw pose,
 # pressure and valve time come from the pneumatic planner for the target below (D4.5 picked the
-# throw configuration with a neural network; we plan it, see pneumatic.hpp).
+# throw configuration with a neural network; we plan it, see plugins/effector_pneumatic/include/throwkit_pneumatic/).
 # Arm base frame, z up, metres; angles in degrees in *_deg keys. A pose is either
 #   {xyz: [x, y, z], rpy_deg: [roll, pitch, yaw]}  (solved by IK) or {q: [7 joint angles, rad]}.
 # The positions below are an example scene on the 0.6 x 0.6 m table of

@@ -77,7 +77,10 @@ Table1Throw run_throw(const Planner& planner, const Simulator& sim, const Setup&
     t.reason = std::string("planner error: ") + e.what();
   }
   t.plan_ms = ms_since(t0);
-  if (!t.planner_error && !plan.feasible) t.reason = plan.reason;
+  if (!t.planner_error && !plan.feasible) {
+    t.reason = plan.reason;
+    t.failure_class = failure_class(plan);
+  }
   t.feasible = !t.planner_error && plan.feasible;
   if (t.feasible) simulate_throw(sim, plan, setup, o, i, t);
   return t;
@@ -89,10 +92,10 @@ void summarise(Table1Row& res) {
   for (const auto& t : res.throws) {
     if (t.planner_error) {
       ++res.planner_errors;
-      ++res.infeasible_reasons[reason_class(t.reason)];
+      ++res.infeasible_reasons["planner_error"];
     } else if (!t.feasible) {
       ++res.infeasible;
-      ++res.infeasible_reasons[reason_class(t.reason)];
+      ++res.infeasible_reasons[t.failure_class];
     } else {
       ++res.feasible;
       ++res.simulated;
@@ -120,16 +123,19 @@ bool Table1Options::applies(const std::string& what) const {
   return perturb.empty() || std::find(perturb.begin(), perturb.end(), what) != perturb.end();
 }
 
-std::string reason_class(const std::string& r) {
-  std::size_t cut = std::min({r.find(':'), r.find('('), std::size_t{80}});
-  std::string s;
-  for (char ch : r.substr(0, cut))  // counts ("1430 static poses") -> "N", so classes group
-    if (!std::isdigit(static_cast<unsigned char>(ch)))
-      s += ch;
-    else if (s.empty() || s.back() != 'N')
-      s += 'N';
-  while (!s.empty() && s.back() == ' ') s.pop_back();
-  return s.empty() ? "(no reason)" : s;
+std::string failure_class(const ThrowPlan& plan) {
+  std::string c(to_string(plan.status));
+  // the rejection reason that dropped the most candidates, by its typed fields
+  const RejectionCount* top = nullptr;
+  for (const auto& r : plan.rejections)
+    if (!top || r.count > top->count) top = &r;
+  if (top) {
+    c += " (" + std::string(to_string(top->first.stage));
+    if (top->first.quantity != Quantity::none) c += ": " + std::string(to_string(top->first.quantity));
+    if (top->first.part != MotionPart::none) c += " in the " + std::string(to_string(top->first.part));
+    c += ")";
+  }
+  return c;
 }
 
 Table1Row run_table1_config(const std::string& file, const Table1Options& o) {

@@ -599,52 +599,12 @@ class SequencePlanner {
     add_step(res, std::move(st));
   }
 
-  void plan(SequenceResult& res) {
+  // The throw pose and launch: the effector's static-release plan, asked from the lift pose, then
+  // from the start, then from a few seeded random configurations; the first planned pose that is
+  // collision-free in the sequence's scene (tool and object held) goes into res.throw_plan.
+  // Throws Infeasible naming the target when none is.
+  void plan_throw(const Eigen::VectorXd& q_obj_pre, const Eigen::VectorXd& q0, SequenceResult& res) {
     const int n = m_.dof();
-    const PneumaticTool& tool = tool_;
-    // Start.
-    Eigen::VectorXd q0 = 0.5 * (m_.limits.q_min + m_.limits.q_max);
-    if (!setup_.config.start_q.empty()) q0 = Eigen::Map<const Eigen::VectorXd>(setup_.config.start_q.data(), n);
-    if (poses_.start) {
-      q0 = *poses_.start;
-      check_joint_positions(m_, q0, where("start.q"));
-    }
-    {
-      const std::string c = scene_.check(q0, false, false);
-      if (!c.empty()) throw Infeasible{where("start") + ": the start configuration collides: " + c};
-    }
-    // Attachment states of the steps (see the plan below). Before the tool and the object are
-    // known (IK), the resting boxes are not set yet and are ignored.
-    const Attach start_st{false, false, false, false, true, true};      // reach_tool
-    const Attach at_tool{false, false, false, false, false, true};      // approach_tool
-    const Attach tool_put{true, false, true, false, false, true};       // grasp_tool, retreat_tool
-    const Attach tool_only{true, false, false, false, false, true};     // reach_object
-    const Attach at_object{true, false, false, false, false, false};    // approach_object
-    const Attach obj_put{true, true, false, true, false, false};        // pick, lift
-    const Attach both{true, true, false, false, false, false};          // move_to_throw, launch
-    const Attach none{};
-    // Tool grasp and pre-grasp (tool frame backed off along its -z).
-    const Eigen::Isometry3d tool_tcp = poses_.tool.q ? fk(*poses_.tool.q) : poses_.tool.pose;
-    const Eigen::VectorXd q_tool = resolve(poses_.tool, tool_tcp, q0, none, "tool grasp pose");
-    const Eigen::Isometry3d tool_pre_tcp = fk(q_tool) * Eigen::Translation3d(0, 0, -poses_.tool_approach);
-    const Eigen::VectorXd q_tool_pre = ik(tool_pre_tcp, q_tool, tool_only, poses_.tool.key, "tool pre-grasp pose (" + num(poses_.tool_approach, 2) + " m back along the tool axis, tool attached)");
-    if (!scene_.check(q_tool_pre, false, false).empty())
-      throw Infeasible{where(poses_.tool.key) + ": tool pre-grasp pose collides without the tool: " + scene_.check(q_tool_pre, false, false)};
-    // Object: the pose is the cup face; the tool frame sits `length` behind it.
-    const Eigen::Isometry3d obj_tcp =
-        (poses_.object.q ? fk(*poses_.object.q) * Eigen::Translation3d(0, 0, tool.length) : poses_.object.pose) *
-        Eigen::Translation3d(0, 0, -tool.length);
-    SequencePose op = poses_.object;
-    const Eigen::VectorXd q_obj = resolve(op, obj_tcp, q_tool_pre, obj_put, "object pick pose (cup on the object)");
-    const Eigen::Isometry3d obj_pre_tcp = fk(q_obj) * Eigen::Translation3d(0, 0, -poses_.object_approach);
-    scene_.set_resting(fk(q_tool), fk(q_obj));
-    for (const auto& [q, a, what] : {std::tuple{q0, start_st, std::string("start (with the tool and the object waiting)")},
-                                     std::tuple{q_tool_pre, tool_only, std::string("tool pre-grasp pose")}}) {
-      const std::string c = scene_.check(q, a.tool, a.object, a.tool_contact, a.object_contact, a.tool_resting, a.object_resting);
-      if (!c.empty()) throw Infeasible{where(poses_.tool.key) + ": " + what + " collides: " + c};
-    }
-    const Eigen::VectorXd q_obj_pre = ik(obj_pre_tcp, q_obj, both, poses_.object.key, "object lift pose (" + num(poses_.object_approach, 2) + " m back along the tool axis, object held)");
-    // The throw: plan_pneumatic from the lift pose, at rest.
     Eigen::Vector3d target;
     if (poses_.target) target = *poses_.target;
     else if (setup_.config.default_target) target = *setup_.config.default_target;
@@ -697,6 +657,54 @@ class SequencePlanner {
                        (poses_.target ? where("throw.target") : setup_.config.file + ": target_box.default_target") +
                        ") is infeasible in the sequence's scene after " + std::to_string(froms.size()) +
                        " planning queries; last: " + throw_why};
+  }
+
+  void plan(SequenceResult& res) {
+    const int n = m_.dof();
+    const PneumaticTool& tool = tool_;
+    // Start.
+    Eigen::VectorXd q0 = 0.5 * (m_.limits.q_min + m_.limits.q_max);
+    if (!setup_.config.start_q.empty()) q0 = Eigen::Map<const Eigen::VectorXd>(setup_.config.start_q.data(), n);
+    if (poses_.start) {
+      q0 = *poses_.start;
+      check_joint_positions(m_, q0, where("start.q"));
+    }
+    {
+      const std::string c = scene_.check(q0, false, false);
+      if (!c.empty()) throw Infeasible{where("start") + ": the start configuration collides: " + c};
+    }
+    // Attachment states of the steps (see the plan below). Before the tool and the object are
+    // known (IK), the resting boxes are not set yet and are ignored.
+    const Attach start_st{false, false, false, false, true, true};      // reach_tool
+    const Attach at_tool{false, false, false, false, false, true};      // approach_tool
+    const Attach tool_put{true, false, true, false, false, true};       // grasp_tool, retreat_tool
+    const Attach tool_only{true, false, false, false, false, true};     // reach_object
+    const Attach at_object{true, false, false, false, false, false};    // approach_object
+    const Attach obj_put{true, true, false, true, false, false};        // pick, lift
+    const Attach both{true, true, false, false, false, false};          // move_to_throw, launch
+    const Attach none{};
+    // Tool grasp and pre-grasp (tool frame backed off along its -z).
+    const Eigen::Isometry3d tool_tcp = poses_.tool.q ? fk(*poses_.tool.q) : poses_.tool.pose;
+    const Eigen::VectorXd q_tool = resolve(poses_.tool, tool_tcp, q0, none, "tool grasp pose");
+    const Eigen::Isometry3d tool_pre_tcp = fk(q_tool) * Eigen::Translation3d(0, 0, -poses_.tool_approach);
+    const Eigen::VectorXd q_tool_pre = ik(tool_pre_tcp, q_tool, tool_only, poses_.tool.key, "tool pre-grasp pose (" + num(poses_.tool_approach, 2) + " m back along the tool axis, tool attached)");
+    if (!scene_.check(q_tool_pre, false, false).empty())
+      throw Infeasible{where(poses_.tool.key) + ": tool pre-grasp pose collides without the tool: " + scene_.check(q_tool_pre, false, false)};
+    // Object: the pose is the cup face; the tool frame sits `length` behind it.
+    const Eigen::Isometry3d obj_tcp =
+        (poses_.object.q ? fk(*poses_.object.q) * Eigen::Translation3d(0, 0, tool.length) : poses_.object.pose) *
+        Eigen::Translation3d(0, 0, -tool.length);
+    SequencePose op = poses_.object;
+    const Eigen::VectorXd q_obj = resolve(op, obj_tcp, q_tool_pre, obj_put, "object pick pose (cup on the object)");
+    const Eigen::Isometry3d obj_pre_tcp = fk(q_obj) * Eigen::Translation3d(0, 0, -poses_.object_approach);
+    scene_.set_resting(fk(q_tool), fk(q_obj));
+    for (const auto& [q, a, what] : {std::tuple{q0, start_st, std::string("start (with the tool and the object waiting)")},
+                                     std::tuple{q_tool_pre, tool_only, std::string("tool pre-grasp pose")}}) {
+      const std::string c = scene_.check(q, a.tool, a.object, a.tool_contact, a.object_contact, a.tool_resting, a.object_resting);
+      if (!c.empty()) throw Infeasible{where(poses_.tool.key) + ": " + what + " collides: " + c};
+    }
+    const Eigen::VectorXd q_obj_pre = ik(obj_pre_tcp, q_obj, both, poses_.object.key, "object lift pose (" + num(poses_.object_approach, 2) + " m back along the tool axis, object held)");
+    plan_throw(q_obj_pre, q0, res);
     const ThrowPlan& P = res.throw_plan;
     const Eigen::VectorXd q_throw = P.candidate.q.head(n);
     const double push_at = P.command.command_time - P.trajectory.target_time();

@@ -42,6 +42,7 @@ struct Table1Throw {
   double distance = 0, height = 0;                   ///< m, the drawn coordinates
   bool feasible = false, planner_error = false, simulated = false, sim_ok = false, in_box = false;
   std::string reason;  ///< infeasible: the planner's reason; simulated: the simulator's
+  std::string failure_class;  ///< infeasible: failure_class() of the plan
   SimPerturbation pert;
   Eigen::Vector2d landing_box = Eigen::Vector2d::Zero();  ///< landing in the true box frame (m)
   Eigen::Vector2d box_size{0.33, 0.23};                   ///< m
@@ -56,7 +57,7 @@ struct Table1Row {
   std::vector<Table1Throw> throws;
   int feasible = 0, infeasible = 0, planner_errors = 0, simulated = 0, unstable = 0, successes = 0;
   double err_mean = NAN, err_std = NAN, err_min = NAN, err_max = NAN;  ///< m, over sim_ok throws
-  std::map<std::string, int> infeasible_reasons;  ///< reason_class -> count (and planner errors)
+  std::map<std::string, int> infeasible_reasons;  ///< failure_class -> count (and planner errors)
   double wall_s = 0;
 };
 
@@ -65,9 +66,10 @@ struct Table1Row {
 /// recorded in that throw.
 Table1Row run_table1_config(const std::string& config_file, const Table1Options& options);
 
-/// Short class of a reason for the report's tally: the text up to the first ':' or '(' (at most
-/// 80 characters), digit runs replaced by N, trailing spaces removed; "(no reason)" when empty.
-std::string reason_class(const std::string& reason);
+/// Typed class of an infeasible plan for the report's tally: the status name, and the stage,
+/// quantity and motion part of the rejection that dropped the most candidates, e.g.
+/// "none_within_limits (verification: torque in the window)" or "no_candidate".
+std::string failure_class(const ThrowPlan& plan);
 
 /// A row as JSON (with "per_throw", the record of every throw).
 nlohmann::json table1_json(const Table1Row& row);

@@ -3,7 +3,8 @@
 // grasp it, reach the object, pick it by vacuum, move to the throw pose, launch. D4.5 keeps the
 // three Cartesian poses (tool, object, throw) in a `pose.YAML`; ours (SequencePoses) holds the tool
 // and object poses, an optional start, the throw target and the planning settings. The throw
-// pose, pressure and valve time come from plan_pneumatic() (pneumatic.hpp) for that target.
+// pose, pressure and valve time come from the effector's static-release plan
+// (EndEffector::plan_static_release; throwkit_pneumatic/plan.hpp) for that target.
 //
 // Every transfer is a collision-free joint path (OMPL RRTConnect + path simplification, seeded,
 // fixed time budget) against the FCL scene of the feasibility/fcl plugin (robot links, mounting
