@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 
+#include "throwkit/dof.hpp"
 #include "throwkit/robot_model.hpp"
 
 #include "joint_axis.hpp"
@@ -86,7 +87,7 @@ bool torque_enclosure(const RobotModel& model, const Eigen::Ref<const Eigen::Vec
                       const Eigen::Ref<const Eigen::VectorXd>& qdd_hi, Eigen::Ref<Eigen::VectorXd> tau_lo,
                       Eigen::Ref<Eigen::VectorXd> tau_hi, double payload_mass) {
   const int n = model.dof();
-  constexpr int kMax = 16;
+  constexpr int kMax = kMaxDofs;
   if (n > kMax || q_lo.size() < n || q_hi.size() < n || qd_lo.size() < n || qd_hi.size() < n ||
       qdd_lo.size() < n || qdd_hi.size() < n || tau_lo.size() != n || tau_hi.size() != n)
     return false;

@@ -2,13 +2,18 @@
 // on a constant-jerk segment the acceleration is linear (extremes at the ends), the velocity is a
 // quadratic (extremum where a = 0) and the position a cubic (extrema where v = 0), so the ends and
 // those interior roots are all that has to be inspected. Torque (RNEA) and Cartesian tool speed
-// have no closed-form extrema and are checked densely every opt.dt and at every segment boundary.
+// have no closed-form extrema and are checked densely every opt.dt and at every segment boundary
+// (DenseCheck), skipping what is proven clear: samples whose tool-speed bound (chain lengths) is
+// within the cap, and spans between segment boundaries whose interval bounds clear them
+// (clear_spans). The verdict and the violation are those of evaluating every sample
+// (tests/reference/verifier is that evaluation; the tests compare the two).
 #include "throwkit/verifier.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
+#include "throwkit/dof.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/robot_model.hpp"
 
@@ -66,8 +71,7 @@ void segment_ranges(const JerkSegment& s, double ta, double tb, double r[6]) {
 // Is the tool speed within the cap for all joint speeds in [vlo, vhi]? (The prefilter bound of
 // verify(): |v| <= sum_i reach_i |qd_i| + |base velocity|.)
 bool cart_clear(const RobotModel& model, const Eigen::VectorXd& reach, const Eigen::Ref<const Eigen::VectorXd>& vlo,
-                   const Eigen::Ref<const Eigen::VectorXd>& vhi, int n, const VerifyOptions& opt) {
-  if (!opt.cartesian_prefilter) return false;
+                const Eigen::Ref<const Eigen::VectorXd>& vhi, int n, const VerifyOptions& opt) {
   const int na = model.dof();
   double bound = 0;
   for (int i = 0; i < na; ++i) bound += reach[i] * std::max(std::abs(vlo[i]), std::abs(vhi[i]));
@@ -87,9 +91,8 @@ bool cart_clear_jacobian(const RobotModel& model, RobotWorkspace& ws, const Eige
                          const Eigen::Ref<const Eigen::VectorXd>& lo, const Eigen::Ref<const Eigen::VectorXd>& hi,
                          const Eigen::Ref<const Eigen::VectorXd>& vlo, const Eigen::Ref<const Eigen::VectorXd>& vhi,
                          int n, const VerifyOptions& opt) {
-  if (!opt.cartesian_prefilter) return false;
   const int na = model.dof();
-  constexpr int kMax = 16;
+  constexpr int kMax = kMaxDofs;
   if (na > kMax) return false;
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1> qc(na), vc(na), vmax(na);
   for (int i = 0; i < na; ++i) {
@@ -118,24 +121,29 @@ bool cart_clear_jacobian(const RobotModel& model, RobotWorkspace& ws, const Eige
 // consecutive segment boundaries of all DoFs every DoF is one cubic, so its exact ranges are
 // known; the torque's interval enclosure (torque_enclosure) within the limits, or the Cartesian
 // bound sum_i reach_i max |qd_i| (+ base speed) within the cap, clears every sample of the span.
-// Spans that do not clear are halved down to kMinSamples samples; what is left is sampled as
-// before, so the verdict and the violation found are those of evaluating every sample.
+// Spans that do not clear are halved down to kMinSamples samples; what is left is sampled, so the
+// verdict and the violation found are those of evaluating every sample.
+// Uses vw.times, vw.reach (set by the caller), vw.need (updated), vw.bounds, vw.cursor, vw.robot.
 void clear_spans(const Trajectory& traj, const RobotModel& model, const VerifyOptions& opt, double t_end,
-                 double c_end, bool torque, bool cart, const Eigen::VectorXd& reach,
-                 const std::vector<double>& times, std::vector<unsigned char>& need, RobotWorkspace& ws) {
+                 double c_end, bool torque, bool cart, VerifyWorkspace& vw) {
   const int n = traj.dofs(), na = model.dof();
   constexpr double kMinSamples = 6;  // samples: smaller spans are sampled, not bounded
   constexpr double kMaxSpan = 0.12;  // s: longer spans are split first (narrower ranges)
-  thread_local std::vector<double> bounds;
+  const std::vector<double>& times = vw.times;
+  std::vector<unsigned char>& need = vw.need;
+  const Eigen::VectorXd& reach = vw.reach;
+  RobotWorkspace& ws = vw.robot;
+  std::vector<double>& bounds = vw.bounds;
   bounds.clear();
   for (int i = 0; i < n; ++i)
     for (const auto& sg : traj.segments(i))
       if (sg.t0 < t_end) bounds.push_back(sg.t0);
   bounds.push_back(t_end);
   std::sort(bounds.begin(), bounds.end());
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 32, 1> lo(n), hi(n), vlo(n), vhi(n), alo(n), ahi(n);
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 32, 1> tlo(na), thi(na);
-  std::vector<size_t> cursor(static_cast<size_t>(n), 0);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDofs, 1> lo(n), hi(n), vlo(n), vhi(n), alo(n), ahi(n);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDofs, 1> tlo(na), thi(na);
+  std::vector<size_t>& cursor = vw.cursor;
+  cursor.assign(static_cast<size_t>(n), 0);
   size_t first = 0;  // first sample not before the current span
   auto clear = [&](double ta, double tb, unsigned char bit) {
     const auto from = std::lower_bound(times.begin() + static_cast<std::ptrdiff_t>(first), times.end(), ta);
@@ -275,14 +283,237 @@ std::optional<Violation> verify_kinematics(const Trajectory& traj, const Kinemat
   return e.v;
 }
 
-std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
-                                const VerifyOptions& opt) {
+namespace {
+
+// ---- torque and Cartesian speed at the samples
+
+// One trajectory's dense check (torque, Cartesian speed) over the samples: a dense grid k dt plus
+// every segment boundary of every DoF, on the workspace's buffers.
+class DenseCheck {
+ public:
+  DenseCheck(const Trajectory& traj, const RobotModel& model, const VerifyOptions& opt, VerifyWorkspace& ws,
+             bool torque, bool cart)
+      : traj_(traj), model_(model), opt_(opt), ws_(ws), n_(traj.dofs()), na_(model.dof()), torque_(torque),
+        cart_(cart) {
+    t_end_ = opt.t_end >= 0 ? std::min(opt.t_end, traj.duration()) : traj.duration();
+    c_end_ = opt.cartesian_until >= 0 ? std::min(opt.cartesian_until, t_end_) : t_end_;
+    if (!(opt.dt > 0)) throw Error("verify: VerifyOptions.dt must be > 0");
+    if (!std::isfinite(t_end_))
+      throw Error("verify: trajectory duration " + std::to_string(t_end_) + " s is not finite");
+    // grid times k dt (products, not a running sum: no drift, and any grid sample is known
+    // without the others)
+    grid_n_ = static_cast<long>(std::ceil(t_end_ / opt.dt));  // exactly: k dt < t_end for k < grid_n
+    while (grid_n_ > 0 && !(grid_time(grid_n_ - 1) < t_end_)) --grid_n_;
+    while (grid_time(grid_n_) < t_end_) ++grid_n_;
+    ws.q.resize(n_), ws.qd.resize(n_), ws.qdd.resize(n_), ws.tau.resize(na_);
+    ws.J.resize(6, na_);
+    // Cartesian pre-test: column i of J_v is z_i x (p_tool - p_i), no longer than reach[i], the
+    // chain length from joint i to the tool, so |v| <= sum_i reach[i] |qd_i| (+ |base velocity|).
+    // Where that sum is within the limit the sample cannot violate it and J is not formed.
+    ws.reach.setZero(na_);
+    double s = model.tool_offset.translation().norm();
+    for (int i = na_ - 1; i >= 0; --i) {
+      ws.reach[i] = s;
+      s += model.bodies[static_cast<size_t>(i)].parent_to_joint.translation().norm();
+    }
+    cart_skip_ = model.cartesian.max_speed + opt.tolerance;
+    ws.hint.assign(static_cast<size_t>(n_), 0);  // per-DoF segment cursor for sample_hinted
+  }
+
+  /// The earliest violation at or before `e`'s (which may hold a kinematic one).
+  void earliest(Earliest& e) {
+    build_times();
+    clear_spans(traj_, model_, opt_, t_end_, c_end_, torque_, cart_, ws_);
+    for (size_t k = 0; k < ws_.times.size(); ++k) {
+      if (e.v && ws_.times[k] > e.v->time) break;
+      at(k, 3, e);
+    }
+  }
+
+  /// Any violation (none in `e` on entry): the probe, the estimated-likely Cartesian samples,
+  /// then every sample's Cartesian speed and then every torque, spans cleared first.
+  void first_found(Earliest& e) {
+    if (cart_) probe(e);
+    if (e.v) return;
+    ws_.hint.assign(static_cast<size_t>(n_), 0);
+    build_times();
+    ws_.need.assign(ws_.times.size(), 3);
+    likely_cartesian(e);
+    if (!e.v) clear_spans(traj_, model_, opt_, t_end_, c_end_, torque_, cart_, ws_);  // a failing trajectory rarely gets here
+    // The Cartesian speed at every sample before any torque: a trajectory that breaks the cap
+    // is reported as breaking it (the planner re-times those) even where a torque limit breaks
+    // too.
+    for (size_t k = 0; k < ws_.times.size() && !e.v; ++k) at(k, 2, e);
+    for (size_t k = 0; k < ws_.times.size() && !e.v; ++k) at(k, 1, e);
+  }
+
+ private:
+  double grid_time(long k) const { return static_cast<double>(k) * opt_.dt; }
+
+  void sample(double t) { traj_.sample_hinted(t, ws_.q, ws_.qd, ws_.qdd, ws_.hint.data()); }
+
+  // The pre-test's bound of the tool speed at the sampled qd.
+  double reach_bound() const {
+    double bound = 0;
+    for (int i = 0; i < na_; ++i) bound += ws_.reach[i] * std::abs(ws_.qd[i]);
+    if (n_ == na_ + 2) bound += ws_.qd.tail<2>().norm();
+    return bound;
+  }
+  bool may_break_cap() const { return reach_bound() * (1 + 1e-12) + 1e-12 > cart_skip_; }
+
+  // The tool speed at the sampled state (ws.J: the Jacobian there).
+  double tool_speed() {
+    jacobian(model_, ws_.robot, ws_.q.head(na_), ws_.J);
+    Eigen::Vector3d v = ws_.J.topRows<3>() * ws_.qd.head(na_);
+    if (n_ == na_ + 2) v.head<2>() += ws_.qd.tail<2>();  // base translation carries the arm
+    return v.norm();
+  }
+  void offer_speed(double t, double sp, Earliest& e) const {
+    if (sp > model_.cartesian.max_speed + opt_.tolerance)
+      e.offer(Quantity::cartesian_speed, -1, t, sp, model_.cartesian.max_speed);
+  }
+
+  // The samples: the grid (sorted) merged with the segment boundaries; every sample still to
+  // evaluate (need bit 0: torque, bit 1: Cartesian speed).
+  void build_times() {
+    std::vector<double>& times = ws_.times;
+    times.clear();
+    for (long k = 0; k < grid_n_; ++k) times.push_back(grid_time(k));
+    times.push_back(t_end_);
+    const auto grid_end = static_cast<std::ptrdiff_t>(times.size());
+    for (int i = 0; i < n_; ++i)
+      for (const auto& s : traj_.segments(i))
+        if (s.t0 <= t_end_) times.push_back(s.t0);
+    std::sort(times.begin() + grid_end, times.end());
+    std::inplace_merge(times.begin(), times.begin() + grid_end, times.end());
+    ws_.need.assign(times.size(), 3);
+  }
+
+  // One sample: torque, then Cartesian speed (the bits of `mask` still needed); offers what it finds.
+  void at(size_t k, unsigned char mask, Earliest& e) {
+    const unsigned char bits = ws_.need[k] & mask;
+    if (!bits) return;
+    const double t = ws_.times[k];
+    sample(t);
+    if (torque_ && (bits & 1)) {
+      inverse_dynamics(model_, ws_.robot, ws_.q.head(na_), ws_.qd.head(na_), ws_.qdd.head(na_), ws_.tau,
+                       opt_.payload_mass);
+      for (int i = 0; i < na_; ++i) {
+        const double lim_i = model_.limits.tau_max[i];
+        if (std::abs(ws_.tau[i]) > lim_i + opt_.torque_tolerance) {
+          e.offer(Quantity::torque, i, t, ws_.tau[i], lim_i);
+          break;
+        }
+      }
+    }
+    if (cart_ && t <= c_end_ && (bits & 2)) {
+      if (reach_bound() * (1 + 1e-12) + 1e-12 <= cart_skip_) return;  // cannot break it; torque was checked above
+      offer_speed(t, tool_speed(), e);
+    }
+  }
+
+  // Probe the tool speed first at the few grid samples where the pre-test bound is largest among
+  // every kProbeStride-th. A time-optimal approach that breaks the cap usually does so there, and
+  // is then rejected for a Jacobian or two instead of the full pass. A probed sample is a sample
+  // of the grid, so a violation found is one the full pass could report.
+  void probe(Earliest& e) {
+    constexpr long kProbeStride = 32;
+    constexpr int kProbes = 3;
+    std::pair<double, long> top[kProbes];
+    for (auto& x : top) x = {-1.0, 0};  // (bound, grid index); -1: none
+    for (long k = 0; k < grid_n_; k += kProbeStride) {
+      const double t = grid_time(k);
+      if (t > c_end_) break;
+      sample(t);
+      std::pair<double, long> cand{reach_bound(), k};
+      for (int r = 0; r < kProbes; ++r)
+        if (cand.first > top[r].first) std::swap(cand, top[r]);
+    }
+    for (int r = 0; r < kProbes && !e.v; ++r) {
+      if (top[r].first < 0 || !(top[r].first * (1 + 1e-12) + 1e-12 > cart_skip_)) break;
+      const double t = grid_time(top[r].second);
+      sample(t);
+      offer_speed(t, tool_speed(), e);
+    }
+  }
+
+  // The Cartesian speed at every stride-th sample whose pre-test bound exceeds the cap, most
+  // likely first. "Most likely" is an estimate of the speed, |J(a) qd| with J(a) the Jacobian at
+  // the nearest anchor (every kAnchor-th of those samples, each checked exactly itself); only
+  // samples estimated within 10 % of the cap are checked here, the rest are left to the spans and
+  // the full pass (on an accepted trajectory the spans clear most of them).
+  void likely_cartesian(Earliest& e) {
+    constexpr size_t kAnchor = 8;
+    const size_t stride = static_cast<size_t>(std::max(1, opt_.coarse_stride));
+    const std::vector<double>& times = ws_.times;
+    std::vector<std::pair<double, size_t>>& order = ws_.order;
+    std::vector<double>& anchor_jv = ws_.anchor_jv;  // 3 x na per anchor, column-major
+    order.clear();
+    anchor_jv.clear();
+    const double est_floor = 0.9 * model_.cartesian.max_speed;
+    for (size_t k = 0, c = 0; cart_ && k < times.size() && !e.v; k += stride, ++c) {
+      if (times[k] > c_end_) break;
+      if (c % kAnchor == 0) {  // anchor: exact
+        sample(times[k]);
+        offer_speed(times[k], tool_speed(), e);
+        ws_.need[k] &= static_cast<unsigned char>(~2u);
+        for (int i = 0; i < na_; ++i)
+          for (int r = 0; r < 3; ++r) anchor_jv.push_back(ws_.J(r, i));
+      }
+    }
+    const size_t n_anchor = anchor_jv.size() / (3 * static_cast<size_t>(na_));
+    for (size_t k = 0, c = 0; cart_ && k < times.size() && !e.v; k += stride, ++c) {
+      if (times[k] > c_end_) break;
+      if (c % kAnchor == 0) continue;
+      sample(times[k]);
+      if (!may_break_cap()) continue;  // cannot break it
+      const size_t a = std::min(n_anchor - 1, (c + kAnchor / 2) / kAnchor);
+      const Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>> Ja(anchor_jv.data() + 3 * na_ * a, 3, na_);
+      Eigen::Vector3d v = Ja * ws_.qd.head(na_);
+      if (n_ == na_ + 2) v.head<2>() += ws_.qd.tail<2>();
+      const double est = v.norm();
+      if (est >= est_floor) order.emplace_back(est, k);
+    }
+    std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (size_t r = 0; r < order.size() && !e.v; ++r) {
+      at(order[r].second, 2, e);
+      ws_.need[order[r].second] &= static_cast<unsigned char>(~2u);
+    }
+  }
+
+  const Trajectory& traj_;
+  const RobotModel& model_;
+  const VerifyOptions& opt_;
+  VerifyWorkspace& ws_;
+  const int n_, na_;
+  const bool torque_, cart_;
+  double t_end_ = 0, c_end_ = 0, cart_skip_ = 0;
+  long grid_n_ = 0;
+};
+
+}  // namespace
+
+VerifyWorkspace::VerifyWorkspace(const RobotModel& model) : robot(model), J(6, model.dof()) {}
+
+std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model, const VerifyOptions& opt) {
+  VerifyWorkspace ws(model);
+  return verify(traj, model, opt, ws);
+}
+
+std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model, const VerifyOptions& opt,
+                                VerifyWorkspace& ws) {
   const int na = model.dof();
   const int n = traj.dofs();
   if (n != na && n != model.total_dof())
-    throw Error("verify: trajectory has " + std::to_string(n) + " DoFs; robot '" + model.name +
-                "' has " + std::to_string(na) + " arm joints" +
-                (model.base.present ? " (+2 base DoFs)" : ""));
+    throw Error("verify: trajectory has " + std::to_string(n) + " DoFs; robot '" + model.name + "' has " +
+                std::to_string(na) + " arm joints" + (model.base.present ? " (+2 base DoFs)" : ""));
+  if (static_cast<int>(ws.robot.R.size()) != na)
+    throw Error("verify: the workspace was made for a robot with " + std::to_string(ws.robot.R.size()) +
+                " arm joints; robot '" + model.name + "' has " + std::to_string(na) +
+                " (make one VerifyWorkspace per model)");
+  if (n > kMaxDofs)
+    throw Error("verify: trajectory has " + std::to_string(n) + " DoFs, more than kMaxDofs = " +
+                std::to_string(kMaxDofs));
   KinematicLimits lim = kinematic_limits(model);
   if (n != lim.dofs()) {
     lim.q_min.conservativeResize(n);
@@ -294,181 +525,12 @@ std::optional<Violation> verify(const Trajectory& traj, const RobotModel& model,
   Earliest e;
   if (auto v = verify_kinematics(traj, lim, opt)) e.v = v;
   if (e.v && !opt.earliest) return e.v;
-
   const bool torque = opt.check_torque && model.limits.tau_max.size() == na;
   const bool cart = opt.check_cartesian && model.cartesian.max_speed > 0;
-  if (torque || cart) {
-    const double t_end = opt.t_end >= 0 ? std::min(opt.t_end, traj.duration()) : traj.duration();
-    const double c_end = opt.cartesian_until >= 0 ? std::min(opt.cartesian_until, t_end) : t_end;
-    // sample times: a dense grid plus every segment boundary of every DoF (buffer reused on this
-    // thread: no allocation once warm)
-    thread_local std::vector<double> times;
-    times.clear();
-    if (!(opt.dt > 0)) throw Error("verify: VerifyOptions.dt must be > 0");
-    // grid times k dt (products, not a running sum: no drift, and any grid sample is known
-    // without the others)
-    if (!std::isfinite(t_end)) throw Error("verify: trajectory duration " + std::to_string(t_end) + " s is not finite");
-    auto grid_time = [&](long k) { return static_cast<double>(k) * opt.dt; };
-    long grid_n = static_cast<long>(std::ceil(t_end / opt.dt));  // exactly: k dt < t_end for k < grid_n
-    while (grid_n > 0 && !(grid_time(grid_n - 1) < t_end)) --grid_n;
-    while (grid_time(grid_n) < t_end) ++grid_n;
-    RobotWorkspace ws(model);
-    Eigen::VectorXd q(n), qd(n), qdd(n), tau(na);
-    Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, na);
-    // Cartesian pre-test: column i of J_v is z_i x (p_tool - p_i), no longer than reach[i], the
-    // chain length from joint i to the tool, so |v| <= sum_i reach[i] |qd_i| (+ |base velocity|).
-    // Where that sum is within the limit the sample cannot violate it and J is not formed; the
-    // outcome is the same as computing it (tests compare both).
-    Eigen::VectorXd reach = Eigen::VectorXd::Zero(na);
-    {
-      double s = model.tool_offset.translation().norm();
-      for (int i = na - 1; i >= 0; --i) {
-        reach[i] = s;
-        s += model.bodies[static_cast<size_t>(i)].parent_to_joint.translation().norm();
-      }
-    }
-    thread_local std::vector<int> hint;  // per-DoF segment cursor for sample_hinted (mostly increasing times)
-    hint.assign(static_cast<size_t>(n), 0);
-    // The pre-test's bound of the tool speed at the sampled qd.
-    auto reach_bound = [&] {
-      double bound = 0;
-      for (int i = 0; i < na; ++i) bound += reach[i] * std::abs(qd[i]);
-      if (n == na + 2) bound += qd.tail<2>().norm();
-      return bound;
-    };
-    const double cart_skip = opt.cartesian_prefilter ? model.cartesian.max_speed + opt.tolerance : -1.0;
-    // The tool speed at the sampled state.
-    auto tool_speed = [&] {
-      jacobian(model, ws, q.head(na), J);
-      Eigen::Vector3d v = J.topRows<3>() * qd.head(na);
-      if (n == na + 2) v.head<2>() += qd.tail<2>();  // base translation carries the arm
-      return v.norm();
-    };
-    // First found (not earliest): probe the tool speed first at the few grid samples where the
-    // pre-test bound is largest among every kProbeStride-th. A time-optimal approach that breaks
-    // the cap usually does so there, and is then rejected for a Jacobian or two instead of the
-    // full pass below. A probed sample is a sample of the grid, so a violation found is one the
-    // full pass could report; when none is found, the full pass runs as if there were no probe.
-    if (!opt.earliest && cart) {
-      constexpr long kProbeStride = 32;
-      constexpr int kProbes = 3;
-      std::pair<double, long> top[kProbes];
-      for (auto& x : top) x = {-1.0, 0};  // (bound, grid index); -1: none
-      for (long k = 0; k < grid_n; k += kProbeStride) {
-        const double t = grid_time(k);
-        if (t > c_end) break;
-        traj.sample_hinted(t, q, qd, qdd, hint.data());
-        std::pair<double, long> cand{reach_bound(), k};
-        for (int r = 0; r < kProbes; ++r)
-          if (cand.first > top[r].first) std::swap(cand, top[r]);
-      }
-      for (int r = 0; r < kProbes && !e.v; ++r) {
-        if (top[r].first < 0 || !(top[r].first * (1 + 1e-12) + 1e-12 > cart_skip)) break;
-        const double t = grid_time(top[r].second);
-        traj.sample_hinted(t, q, qd, qdd, hint.data());
-        const double sp = tool_speed();
-        if (sp > model.cartesian.max_speed + opt.tolerance)
-          e.offer(Quantity::cartesian_speed, -1, t, sp, model.cartesian.max_speed);
-      }
-      if (e.v) return e.v;
-      hint.assign(static_cast<size_t>(n), 0);
-    }
-    for (long k = 0; k < grid_n; ++k) times.push_back(grid_time(k));
-    times.push_back(t_end);
-    const auto grid_end = static_cast<std::ptrdiff_t>(times.size());  // the grid is sorted already
-    for (int i = 0; i < n; ++i)
-      for (const auto& s : traj.segments(i))
-        if (s.t0 <= t_end) times.push_back(s.t0);
-    std::sort(times.begin() + grid_end, times.end());
-    std::inplace_merge(times.begin(), times.begin() + grid_end, times.end());
-    // Spans proven clear: per sample, whether torque / Cartesian speed need evaluating there.
-    thread_local std::vector<unsigned char> need;  // bit 0: torque, bit 1: Cartesian
-    need.assign(times.size(), 3);
-    // One sample: torque, then Cartesian speed; offers what it finds.
-    auto at = [&](size_t k, unsigned char mask) {
-      const unsigned char bits = need[k] & mask;
-      if (!bits) return;
-      const double t = times[k];
-      traj.sample_hinted(t, q, qd, qdd, hint.data());
-      if (torque && (bits & 1)) {
-        inverse_dynamics(model, ws, q.head(na), qd.head(na), qdd.head(na), tau, opt.payload_mass);
-        for (int i = 0; i < na; ++i) {
-          const double lim_i = model.limits.tau_max[i];
-          if (std::abs(tau[i]) > lim_i + opt.torque_tolerance) {
-            e.offer(Quantity::torque, i, t, tau[i], lim_i);
-            break;
-          }
-        }
-      }
-      if (cart && t <= c_end && (bits & 2)) {
-        if (reach_bound() * (1 + 1e-12) + 1e-12 <= cart_skip) return;  // torque was checked above
-        const double sp = tool_speed();
-        if (sp > model.cartesian.max_speed + opt.tolerance)
-          e.offer(Quantity::cartesian_speed, -1, t, sp, model.cartesian.max_speed);
-      }
-    };
-    auto clear = [&] {
-      if (opt.interval_bounds) clear_spans(traj, model, opt, t_end, c_end, torque, cart, reach, times, need, ws);
-    };
-    if (opt.earliest) {
-      clear();
-      for (size_t k = 0; k < times.size(); ++k) {
-        if (e.v && times[k] > e.v->time) break;
-        at(k, 3);
-      }
-    } else {
-      // Any violation will do. What the probe missed: the Cartesian speed at every stride-th
-      // sample whose prefilter bound exceeds the cap, most likely first, then everything left
-      // (spans cleared first); every sample is still checked, so the verdict is the same.
-      // "Most likely" is an estimate of the speed, |J(a) qd| with J(a) the Jacobian at the
-      // nearest anchor (every kAnchor-th of those samples, each checked exactly itself); only
-      // samples estimated within 10 % of the cap are checked here, the rest are left to the
-      // spans and the full pass (on an accepted trajectory the spans clear most of them).
-      constexpr size_t kAnchor = 8;
-      const size_t stride = static_cast<size_t>(std::max(1, opt.coarse_stride));
-      thread_local std::vector<std::pair<double, size_t>> order;
-      thread_local std::vector<double> anchor_jv;  // 3 x na per anchor, column-major
-      order.clear();
-      anchor_jv.clear();
-      const double est_floor = 0.9 * model.cartesian.max_speed;
-      for (size_t k = 0, c = 0; cart && k < times.size() && !e.v; k += stride, ++c) {
-        if (times[k] > c_end) break;
-        if (c % kAnchor == 0) {  // anchor: exact
-          traj.sample_hinted(times[k], q, qd, qdd, hint.data());
-          const double sp = tool_speed();
-          if (sp > model.cartesian.max_speed + opt.tolerance)
-            e.offer(Quantity::cartesian_speed, -1, times[k], sp, model.cartesian.max_speed);
-          need[k] &= static_cast<unsigned char>(~2u);
-          for (int i = 0; i < na; ++i)
-            for (int r = 0; r < 3; ++r) anchor_jv.push_back(J(r, i));
-        }
-      }
-      const size_t n_anchor = anchor_jv.size() / (3 * static_cast<size_t>(na));
-      for (size_t k = 0, c = 0; cart && k < times.size() && !e.v; k += stride, ++c) {
-        if (times[k] > c_end) break;
-        if (c % kAnchor == 0) continue;
-        traj.sample_hinted(times[k], q, qd, qdd, hint.data());
-        if (!(reach_bound() * (1 + 1e-12) + 1e-12 > cart_skip)) continue;  // cannot break it
-        const size_t a = std::min(n_anchor - 1, (c + kAnchor / 2) / kAnchor);
-        const Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>> Ja(anchor_jv.data() + 3 * na * a, 3, na);
-        Eigen::Vector3d v = Ja * qd.head(na);
-        if (n == na + 2) v.head<2>() += qd.tail<2>();
-        const double est = v.norm();
-        if (est >= est_floor) order.emplace_back(est, k);
-      }
-      std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-      for (size_t r = 0; r < order.size() && !e.v; ++r) {
-        at(order[r].second, 2);
-        need[order[r].second] &= static_cast<unsigned char>(~2u);
-      }
-      if (!e.v) clear();  // after the coarse pass: a failing trajectory rarely gets this far
-      // The Cartesian speed at every sample before any torque: a trajectory that breaks the cap
-      // is reported as breaking it (the planner re-times those) even where a torque limit breaks
-      // too.
-      for (size_t k = 0; k < times.size() && !e.v; ++k) at(k, 2);
-      for (size_t k = 0; k < times.size() && !e.v; ++k) at(k, 1);
-    }
-  }
+  if (!torque && !cart) return e.v;
+  DenseCheck dense(traj, model, opt, ws, torque, cart);
+  if (opt.earliest) dense.earliest(e);
+  else dense.first_found(e);
   return e.v;
 }
 

@@ -19,6 +19,7 @@
 #include "throwkit/plan_json.hpp"
 #include "throwkit/planner.hpp"
 #include "throwkit/verifier.hpp"
+#include "verify_every_sample.hpp"
 #include <yaml-cpp/yaml.h>
 
 using namespace throwkit;
@@ -80,11 +81,9 @@ TEST(Planner, EveryPlanAcrossTheExperimentRangeIsVerified) {
       continue;
     }
     ++feasible;
-    VerifyOptions vo;  // the reference: every sample evaluated, no span or prefilter shortcuts
+    VerifyOptions vo;
     vo.payload_mass = f.setup->object.mass;
-    vo.interval_bounds = false;
-    vo.cartesian_prefilter = false;
-    auto viol = verify(p.trajectory, m, vo);
+    auto viol = reference::verify_every_sample(p.trajectory, m, vo);  // every sample evaluated
     EXPECT_FALSE(viol.has_value()) << viol->message();
     // release agrees with the trajectory
     JointState at = p.trajectory.state_at(p.release.time);
@@ -166,9 +165,7 @@ TEST(Planner, RetimedApproachesKeepTheCartesianCap) {
     ++only_retimed;
     VerifyOptions vo;
     vo.payload_mass = on.setup->object.mass;
-    vo.interval_bounds = false;
-    vo.cartesian_prefilter = false;
-    auto viol = verify(a.trajectory, m, vo);
+    auto viol = reference::verify_every_sample(a.trajectory, m, vo);
     EXPECT_FALSE(viol.has_value()) << target.transpose() << ": " << viol->message();
     double peak = 0;
     for (double t = 0; t <= a.trajectory.duration(); t += 5e-4) {
@@ -408,6 +405,9 @@ TEST(PlannerStatus, CommandBeforeTheStartWhileMoving) {
   ThrowPlan rest = planner.plan(q);
   ASSERT_EQ(rest.status, PlanStatus::ok) << rest.reason;
   EXPECT_NEAR(rest.command.command_time, 0, 1e-12);
+  EXPECT_GT(rest.release.hold, 0);  // the start state held first
+  EXPECT_NEAR(rest.release.time, 1.5, 1e-12);
+  EXPECT_LT(rest.release.time - rest.release.hold, 1.5);
   q.current.qd[0] = 0.05;  // rad/s
   ThrowPlan moving = planner.plan(q);
   EXPECT_EQ(moving.status, PlanStatus::command_before_start) << moving.reason;

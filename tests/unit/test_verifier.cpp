@@ -14,6 +14,7 @@
 #include "throwkit/robot_model.hpp"
 #include "throwkit/trajectory.hpp"
 #include "throwkit/verifier.hpp"
+#include "verify_every_sample.hpp"
 
 using namespace throwkit;
 
@@ -271,9 +272,10 @@ TEST(VerifierPanda, CartesianSpeedFirstCrossing) {
   EXPECT_DOUBLE_EQ(v->limit, vmax);
 }
 
-// The Cartesian pre-test (VerifyOptions::cartesian_prefilter: no Jacobian where the chain-length
-// bound is within the limit) against the plain dense check, on random constant-jerk trajectories
-// around the ready pose (fixed seed); some cross the Cartesian limit, some other limits, some none.
+// The Cartesian pre-test (no Jacobian where the chain-length bound is within the limit) and the
+// span bounds against the every-sample reference (tests/reference/verifier), on random
+// constant-jerk trajectories around the ready pose (fixed seed); some cross the Cartesian limit,
+// some other limits, some none.
 TEST(VerifierPanda, CartesianPrefilterSameOutcome) {
   const RobotModel& m = panda();
   std::mt19937 rng(42);
@@ -283,9 +285,7 @@ TEST(VerifierPanda, CartesianPrefilterSameOutcome) {
     const Trajectory t = random_motion(rng, 0.6, 3, J, A, D);
     VerifyOptions fast, plain;
     fast.payload_mass = plain.payload_mass = 0.06;
-    plain.cartesian_prefilter = false;
-    plain.interval_bounds = false;
-    const auto a = verify(t, m, fast), c = verify(t, m, plain);
+    const auto a = verify(t, m, fast), c = reference::verify_every_sample(t, m, plain);
     ASSERT_EQ(a.has_value(), c.has_value()) << "trial " << trial;
     if (!a) {
       ++none;
@@ -302,8 +302,8 @@ TEST(VerifierPanda, CartesianPrefilterSameOutcome) {
 }
 
 // First-found mode (the planner's: VerifyOptions::earliest = false, which probes the tool speed
-// at a few grid samples before the full pass): the same verdict as the plain every-sample
-// check, and a Cartesian violation it reports is real: at a grid time k dt, the tool speed
+// at a few grid samples before the full pass): the same verdict as the every-sample reference,
+// and a Cartesian violation it reports is real: at a grid time k dt, the tool speed
 // recomputed there from the sampled state and the Jacobian is the reported value, above the cap.
 TEST(VerifierPanda, FirstFoundViolationsAreReal) {
   RobotModel m = panda();
@@ -331,9 +331,7 @@ TEST(VerifierPanda, FirstFoundViolationsAreReal) {
     VerifyOptions first, plain;
     first.payload_mass = plain.payload_mass = 0.06;
     first.earliest = false;
-    plain.cartesian_prefilter = false;
-    plain.interval_bounds = false;
-    const auto a = verify(t, m, first), c = verify(t, m, plain);
+    const auto a = verify(t, m, first), c = reference::verify_every_sample(t, m, plain);
     ASSERT_EQ(a.has_value(), c.has_value()) << "trial " << trial;
     if (!a) {
       ++none;
@@ -413,10 +411,10 @@ TEST(TorqueEnclosure, ContainsEveryPointOfRandomBoxes) {
   EXPECT_FALSE(torque_enclosure(m, lo, wide, vlo, vhi, alo, ahi, tlo, thi, 0.06));
 }
 
-// Span clearing (interval_bounds) skips samples; it must not change what the verifier reports.
-// Random constant-jerk motions with the torque limits scaled down (so that torque violations
-// occur, first or after a Cartesian one), earliest and first-found modes, against the reference
-// that evaluates every sample.
+// Span clearing (interval bounds of torque and tool speed between segment boundaries) skips
+// samples; it must not change what the verifier reports. Random constant-jerk motions with the
+// torque limits scaled down (so that torque violations occur, first or after a Cartesian one),
+// earliest and first-found modes, against the reference that evaluates every sample.
 TEST(VerifierPanda, IntervalBoundsSameOutcome) {
   RobotModel m = panda();
   const Eigen::VectorXd tau_max = m.limits.tau_max;
@@ -428,10 +426,9 @@ TEST(VerifierPanda, IntervalBoundsSameOutcome) {
     const Trajectory t = random_motion(rng, 0.8, 3, J, A, D);
     VerifyOptions fast, plain;
     fast.payload_mass = plain.payload_mass = 0.06;
-    plain.interval_bounds = false;
-    const auto a = verify(t, m, fast), c = verify(t, m, plain);
+    const auto a = verify(t, m, fast), c = reference::verify_every_sample(t, m, plain);
     ASSERT_EQ(a.has_value(), c.has_value()) << "trial " << trial;
-    fast.earliest = plain.earliest = false;
+    fast.earliest = false;
     EXPECT_EQ(verify(t, m, fast).has_value(), c.has_value()) << "trial " << trial << " (first found)";
     if (!a) {
       ++counts[2];

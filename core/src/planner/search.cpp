@@ -179,7 +179,7 @@ class Search {
   // before the release (what re-timing retries), else 0.
   bool verify_and_check(const ThrowCandidate& c, const Trajectory& traj, double t_rel, double* overshoot) {
     auto tt = Clock::now();
-    auto viol = verify(traj, in.setup.robot, vopt_);
+    auto viol = verify(traj, in.setup.robot, vopt_, in.ws.verify);
     out.verification_ms += ms_since(tt);
     if (overshoot)
       *overshoot = viol && viol->quantity == Quantity::cartesian_speed && viol->time < t_rel ? viol->value / viol->limit : 0.0;

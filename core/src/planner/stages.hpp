@@ -30,8 +30,9 @@ std::string fmt(double v, int prec = 3);
 
 /// The scratch memory one Planner reuses across plan() calls (one call at a time).
 struct PlannerWorkspace {
-  explicit PlannerWorkspace(const RobotModel& model) : robot(model) {}
+  explicit PlannerWorkspace(const RobotModel& model) : robot(model), verify(model) {}
   RobotWorkspace robot;
+  VerifyWorkspace verify;
 };
 
 // ---- rejections.cpp
