@@ -1,5 +1,7 @@
 #pragma once
-// ThrowPlan: the planner's result, JSON-serialisable (see to_json in plan_json.hpp).
+// ThrowPlan: the planner's result (Planner::plan), JSON-serialisable (plan_json in plan_json.hpp).
+// Times are on the plan trajectory's clock (s, 0 = the query's start state), positions and
+// velocities in the world frame (m, m/s).
 #include <Eigen/Core>
 #include <cmath>
 #include <string>
@@ -13,10 +15,11 @@
 
 namespace throwkit {
 
+/// The nominal release: when, the joint state then, and the object centre's state it produces.
 struct ReleaseInfo {
   double time = 0;  ///< trajectory time of release (s)
-  Eigen::VectorXd q, qd;
-  Eigen::Vector3d position = Eigen::Vector3d::Zero(), velocity = Eigen::Vector3d::Zero();
+  Eigen::VectorXd q, qd;  ///< joint state at `time` (arm [+ base x, y]; rad, rad/s, m, m/s)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero(), velocity = Eigen::Vector3d::Zero();  ///< object centre
   /// Release instants the plan tolerates [earliest, latest] (s): every release in it, flown
   /// forward from the tool state the trajectory has then, lands in the box opening.
   double window_begin = 0, window_end = 0;
@@ -80,15 +83,17 @@ struct ThrowPlan {
   /// Why candidates were dropped, one entry per (stage, source, quantity, part) in the order each
   /// first occurred (empty when there were no candidates).
   std::vector<RejectionCount> rejections;
-  TargetBox box;
+  TargetBox box;  ///< the query's target box
+  // The throw (meaningful when feasible):
   ThrowCandidate candidate;
   ReleaseInfo release;
   ReleaseCommand command;
-  Eigen::Vector3d predicted_landing = Eigen::Vector3d::Zero();
-  int candidates = 0;  ///< how many candidates were considered
+  Eigen::Vector3d predicted_landing = Eigen::Vector3d::Zero();  ///< where the nominal release lands (m)
+  Trajectory trajectory;  ///< from the query's start state through the release to rest
+  // What the query cost:
+  int candidates = 0;  ///< how many candidates the proposers gave
   int trajectories = 0;  ///< how many trajectories were computed
   PlanTimings timing;
-  Trajectory trajectory;
   double dt = 0.001;  ///< sampling step of the JSON trajectory (s)
 };
 

@@ -37,10 +37,15 @@ struct PlannerWorkspace;
 }
 
 struct PlannerOptions {
+  /// What selection optimises: the earliest release (duration), or the largest in-box landing
+  /// margin (margin; candidates are tried by decreasing speed margin and the first verified one
+  /// wins, or, robust, every candidate is evaluated).
   enum class Cost { ShortestDuration, LargestMargin };
   Cost cost = Cost::ShortestDuration;
   bool exhaustive = false;       ///< compute every candidate's trajectory (for tests/bench)
-  int max_trajectories = 64;     ///< give up after this many trajectory computations
+  /// Trajectory computations per query (not exhaustive); a search it stops before any candidate
+  /// is verified ends with PlanStatus::budget_exhausted.
+  int max_trajectories = 64;
   double dt = 0.002;             ///< sampling step of the plan's JSON trajectory (s)
   bool cartesian_limit = true;   ///< verify the tool's Cartesian speed limit (robot limits YAML)
   /// A time-optimal approach (joints synchronised in joint space) can pass the tool's Cartesian
@@ -65,10 +70,11 @@ struct PlannerOptions {
   VerifyOptions verify;          ///< verifier settings (dense step, tolerances)
 };
 
-/// Reads the config's `planner:` section strictly:
+/// Reads the config's `planner:` section strictly (defaults shown):
 ///   planner: {cost: duration|margin, exhaustive: false, max_trajectories: 64, dt: 0.002,
 ///             cartesian_limit: true, retime_for_cartesian: true, robust: false,
-///             landing_tolerance: 0.0, verify_dt: 0.001}
+///             window_step: 0.002, landing_tolerance: 0.0, verify_dt: 0.001}
+/// Throws throwkit::Error naming the file and key for an unknown key or a value out of range.
 PlannerOptions load_planner_options(const Config& config);
 
 /// Where a flown release state crosses the box opening height, and by how much it clears the rim.
@@ -79,24 +85,31 @@ struct LandingCheck {
   double flight_time = 0;  ///< s
 };
 
-/// Flies (p, v) with the flight model to the box opening height and checks it against the
-/// opening shrunk by the object's half size (+ tolerance).
+/// Flies the object centre's state (p in m, v in m/s, world frame) with the flight model to the
+/// box opening height and checks it against the opening shrunk by the object's half size and
+/// `tolerance` (m). A state that never descends through that height gives in_box = false and
+/// margin = -infinity.
 LandingCheck check_landing(const FlightModel& flight, const ObjectModel& object, const TargetBox& box,
                            const Eigen::Vector3d& p, const Eigen::Vector3d& v, double tolerance = 0);
 
-/// Release state (object centre position and velocity) of a trajectory at time t.
+/// Release state of a trajectory at time t (s): the object centre's position (m) and velocity
+/// (m/s) in the world frame (the arm base frame plus the mobile base's x, y). Allocation-free;
+/// overwrites `ws`. Throws throwkit::Error for more than kMaxDofs DoFs.
 void release_state_at(const Setup& setup, RobotWorkspace& ws, const Trajectory& traj, double t,
                       Eigen::Vector3d& p, Eigen::Vector3d& v);
 
-/// The largest interval [begin, end] around t_rel in which every release (sampled every `step`,
-/// searched up to `reach` either side) lands in the box; and the landing spread over
-/// [req_begin, req_end].
+/// The release window a trajectory tolerates (all times in s, on the trajectory's clock).
 struct WindowResult {
   double begin = 0, end = 0, spread = 0;
   /// least in-box margin (m, negative: outside) of the releases sampled across the required window
   double min_margin = -std::numeric_limits<double>::infinity();
   bool covers(double b, double e) const { return begin <= b + 1e-12 && end >= e - 1e-12; }
 };
+/// [begin, end]: the largest interval around t_rel in which every release, sampled every `step`
+/// s and searched up to twice the required window's extent (plus a step) either side, lands in
+/// the box (check_landing with `tolerance`); begin = end = t_rel when t_rel itself misses. spread
+/// (m): the largest distance between the landing points of releases sampled across
+/// [req_begin, req_end]; min_margin: their least in-box margin.
 WindowResult tolerated_window(const Setup& setup, const Trajectory& traj, const TargetBox& box, double t_rel,
                               double req_begin, double req_end, double step, double tolerance = 0);
 
@@ -131,8 +144,9 @@ class Planner {
   /// A query for a target with the robot at `start` (empty: config start_q or limits midpoint).
   ThrowQuery make_query(const Eigen::Vector3d& target, const Eigen::VectorXd& start = {}) const;
 
-  /// Distances (m, from the arm base) along the target's azimuth at the target's height for which
-  /// a proposer finds candidates: [min, max], or {-1, -1} when none. Used for infeasible reasons.
+  /// Distances (m, from the arm base, on the grid 0.2, 0.25, ..., 3.0 m) along the target's
+  /// azimuth at the target's height for which a proposer finds candidates: [min, max], or
+  /// {-1, -1} when none (the no_candidate reason quotes it).
   std::pair<double, double> reachable_distance_range(const ThrowQuery& query) const;
 
   const PlannerOptions& options() const { return opt_; }
