@@ -1,4 +1,5 @@
-// Trajectory sampling, the TrajectoryGenerator input checks, and kinematic limits from a model.
+// Trajectory sampling, TrajectoryBuilder, the TrajectoryGenerator input checks, and kinematic
+// limits from a model.
 #include "throwkit/trajectory.hpp"
 
 #include <algorithm>
@@ -121,6 +122,86 @@ void Trajectory::append_trajectory(const Trajectory& tail) {
       dofs_[i].push_back(s);
     }
   duration_ = off + tail.duration_;
+}
+
+TrajectoryBuilder::TrajectoryBuilder(int dofs) {
+  if (dofs < 0 || dofs > kMaxDofs)
+    throw Error("TrajectoryBuilder: " + std::to_string(dofs) + " DoFs; a trajectory has 0 to " +
+                std::to_string(kMaxDofs) + " (kMaxDofs, throwkit/dof.hpp)");
+  dofs_.assign(static_cast<size_t>(dofs), {});
+}
+
+TrajectoryBuilder::TrajectoryBuilder(Trajectory head)
+    : dofs_(std::move(head.dofs_)), target_time_(head.target_time_), duration_(head.duration_) {
+  if (dofs() > kMaxDofs)
+    throw Error("TrajectoryBuilder: the trajectory to continue has " + std::to_string(dofs()) +
+                " DoFs, more than kMaxDofs = " + std::to_string(kMaxDofs));
+}
+
+TrajectoryBuilder& TrajectoryBuilder::append(int dof, const JerkSegment& s) {
+  if (dof < 0 || dof >= dofs())
+    throw Error("TrajectoryBuilder::append: DoF " + std::to_string(dof) + " of a " +
+                std::to_string(dofs()) + "-DoF trajectory");
+  dofs_[static_cast<size_t>(dof)].push_back(s);
+  return *this;
+}
+
+TrajectoryBuilder& TrajectoryBuilder::append_tail(const Trajectory& tail) {
+  if (tail.dofs() != dofs())
+    throw Error("TrajectoryBuilder::append_tail: tail has " + std::to_string(tail.dofs()) +
+                " DoFs, this trajectory " + std::to_string(dofs()));
+  const double off = duration_;
+  for (int i = 0; i < dofs(); ++i)
+    for (JerkSegment s : tail.segments(i)) {
+      s.t0 += off;
+      dofs_[static_cast<size_t>(i)].push_back(s);
+    }
+  duration_ = off + tail.duration();
+  return *this;
+}
+
+TrajectoryBuilder& TrajectoryBuilder::set_times(double target_time, double duration) {
+  target_time_ = target_time;
+  duration_ = duration;
+  return *this;
+}
+
+Trajectory TrajectoryBuilder::build() {
+  auto fail = [&](const std::string& what) {
+    throw Error("TrajectoryBuilder::build: " + what);
+  };
+  if (!std::isfinite(duration_) || duration_ < 0)
+    fail("duration " + num(duration_) + " s must be finite and >= 0");
+  if (!std::isfinite(target_time_) || target_time_ < 0 || target_time_ > duration_)
+    fail("target time " + num(target_time_) + " s must lie in [0, duration = " + num(duration_) + " s]");
+  const double tol = kTimeTolerance * (1 + duration_);
+  for (int i = 0; i < dofs(); ++i) {
+    const auto& segs = dofs_[static_cast<size_t>(i)];
+    const std::string d = "DoF " + std::to_string(i);
+    if (segs.empty()) {
+      if (duration_ > tol) fail(d + " has no segments but the duration is " + num(duration_) + " s");
+      continue;
+    }
+    double t_end = 0;
+    for (size_t k = 0; k < segs.size(); ++k) {
+      const JerkSegment& s = segs[k];
+      const std::string sk = d + " segment " + std::to_string(k);
+      if (!(std::isfinite(s.t0) && std::isfinite(s.duration) && std::isfinite(s.p0) &&
+            std::isfinite(s.v0) && std::isfinite(s.a0) && std::isfinite(s.j)))
+        fail(sk + " has a value that is not finite (t0 " + num(s.t0) + ", duration " + num(s.duration) +
+             ", p0 " + num(s.p0) + ", v0 " + num(s.v0) + ", a0 " + num(s.a0) + ", j " + num(s.j) + ")");
+      if (s.duration < 0) fail(sk + " has a negative duration " + num(s.duration) + " s");
+      if (std::abs(s.t0 - t_end) > tol)
+        fail(sk + " starts at t = " + num(s.t0) + " s, not where the previous one ends (" + num(t_end) + " s)");
+      t_end = s.t0 + s.duration;
+    }
+    if (std::abs(t_end - duration_) > tol)
+      fail(d + " ends at t = " + num(t_end) + " s, not at the duration " + num(duration_) + " s");
+  }
+  Trajectory t(std::move(dofs_), target_time_, duration_);
+  dofs_.clear();
+  target_time_ = duration_ = 0;
+  return t;
 }
 
 std::string_view to_string(TrajectoryStatus s) {

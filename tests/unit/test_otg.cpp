@@ -97,12 +97,13 @@ bool lp_feasible(const State& s, const State& g, const Limits& l, double T, int 
   return ok;
 }
 
+/// The synchronised profiles as a trajectory (each DoF's segments as the OTG made them: the last
+/// ends within the builder's tolerance of o.duration).
 Trajectory to_trajectory(const Otg::Output& o) {
-  Trajectory t(o.dofs);
-  t.resize(o.dofs);
+  TrajectoryBuilder t(o.dofs);
   for (int i = 0; i < o.dofs; ++i) append_profile(t, i, o.profiles[i], 0);
   t.set_times(o.duration, o.duration);
-  return t;
+  return t.build();
 }
 
 }  // namespace
@@ -295,10 +296,10 @@ TEST(OtgFixedTime, BlockedMeansInfeasible) {
         EXPECT_NEAR(e2.p, g.p, 1e-8);
         EXPECT_NEAR(e2.v, g.v, 1e-8);
         EXPECT_NEAR(e2.a, g.a, 1e-8);
-        Trajectory t(1);
-        t.resize(1);
-        append_profile(t, 0, p, 0);
-        t.set_times(T, p.duration());
+        TrajectoryBuilder tb(1);
+        append_profile(tb, 0, p, 0);
+        tb.set_times(p.duration(), p.duration());  // T itself differs from it by rounding
+        const Trajectory t = tb.build();
         KinematicLimits kl;
         kl.qd_max = Eigen::VectorXd::Constant(1, l.v);
         kl.qdd_max = Eigen::VectorXd::Constant(1, l.a);

@@ -1,15 +1,19 @@
 #pragma once
 // Trajectory: per-DoF piecewise constant-jerk motion (each segment a cubic in time), sampled in
-// closed form at any t. Both generators produce it: the jerk-limited generator exactly, the MPC
-// generator by direct transcription over constant-jerk intervals. The throw (target) state is
-// reached at target_time(); a braking tail may follow until duration().
+// closed form at any t; times in s, positions in the DoF's unit (rad, or m for base axes). The
+// throw (target) state is reached at target_time(); a braking tail may follow until duration().
+// Made by TrajectoryBuilder, which checks it (segments contiguous from 0 to duration(), finite
+// values, target_time() <= duration()); at most kMaxDofs DoFs.
 //
-// TrajectoryGenerator: from the current joint state to a target state within limits.
+// TrajectoryGenerator: from the current joint state to a target state within limits, with a
+// typed result (TrajectoryStatus, failing DoF, quantity) beside a human-readable reason.
 #include <Eigen/Core>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
+#include "throwkit/dof.hpp"
 #include "throwkit/plugin.hpp"
 #include "throwkit/status.hpp"
 #include "throwkit/types.hpp"
@@ -24,11 +28,12 @@ struct JerkSegment {
   double p0 = 0, v0 = 0, a0 = 0, j = 0;
 };
 
-/// Thread-safety: a Trajectory is not changed by its const methods; they are safe to call
-/// concurrently.
+/// Built by TrajectoryBuilder and immutable from then on (the mutating members below are for
+/// callers not yet migrated). Thread-safety: the const methods are safe to call concurrently.
 class Trajectory {
  public:
   Trajectory() = default;
+  /// `dofs` DoFs without segments, times 0.
   explicit Trajectory(int dofs) : dofs_(dofs) {}
 
   int dofs() const { return static_cast<int>(dofs_.size()); }
@@ -52,6 +57,8 @@ class Trajectory {
 
   /// Segments of DoF i, contiguous from t = 0 to duration().
   const std::vector<JerkSegment>& segments(int i) const { return dofs_[i]; }
+
+  // Mutating members, unchecked: to be removed once every caller uses TrajectoryBuilder.
   std::vector<JerkSegment>& segments(int i) { return dofs_[i]; }
   void resize(int dofs) { dofs_.assign(dofs, {}); }
   /// Appends a segment to DoF i starting where the previous one ended (continuity is by the
@@ -61,9 +68,53 @@ class Trajectory {
     target_time_ = target_time;
     duration_ = duration;
   }
-
   /// Appends another trajectory (e.g. braking) that starts at this one's duration().
   void append_trajectory(const Trajectory& tail);
+
+ private:
+  friend class TrajectoryBuilder;
+  Trajectory(std::vector<std::vector<JerkSegment>> dofs, double target_time, double duration)
+      : dofs_(std::move(dofs)), target_time_(target_time), duration_(duration) {}
+
+  std::vector<std::vector<JerkSegment>> dofs_;
+  double target_time_ = 0, duration_ = 0;
+};
+
+/// Builds a Trajectory from per-DoF segments and checks it. Use: append segments (and tails),
+/// set the times, build(). Not thread-safe (one builder per thread); each Trajectory it returns
+/// is independent of it.
+class TrajectoryBuilder {
+ public:
+  /// Tolerance of the contiguity checks: kTimeTolerance * (1 + duration()) s.
+  static constexpr double kTimeTolerance = 1e-9;
+
+  /// An empty trajectory of `dofs` DoFs (0..kMaxDofs; throws throwkit::Error otherwise), times 0.
+  explicit TrajectoryBuilder(int dofs);
+  /// Continues `head`: its segments and times, to append more to (e.g. a braking tail).
+  explicit TrajectoryBuilder(Trajectory head);
+
+  int dofs() const { return static_cast<int>(dofs_.size()); }
+  double target_time() const { return target_time_; }
+  double duration() const { return duration_; }
+
+  /// Appends segment `s` (absolute start time s.t0, s) to DoF `dof`; throws for a DoF out of
+  /// range. Continuity of position, velocity and acceleration is the caller's (by s.p0, v0, a0).
+  TrajectoryBuilder& append(int dof, const JerkSegment& s);
+  /// Appends `tail` (same DoF count, else throws) starting at the current duration(): each of
+  /// its segments' t0 is shifted by duration(), which then grows by tail.duration(). The target
+  /// time is kept.
+  TrajectoryBuilder& append_tail(const Trajectory& tail);
+  /// Time at which the target state is reached and the end of the trajectory (s).
+  TrajectoryBuilder& set_times(double target_time, double duration);
+
+  /// Checks the trajectory and returns it; the builder is left empty (0 DoFs). Throws
+  /// throwkit::Error naming the DoF, the segment and the value when
+  ///  * a value is not finite or a segment duration is negative;
+  ///  * a DoF's segments are not contiguous in time from 0 to duration(): the first starts at 0,
+  ///    each one where the previous ends, the last ends at duration() (within kTimeTolerance);
+  ///    a DoF may have no segments only when duration() is 0 (within the same tolerance);
+  ///  * the times are not 0 <= target_time() <= duration().
+  Trajectory build();
 
  private:
   std::vector<std::vector<JerkSegment>> dofs_;
@@ -130,7 +181,9 @@ class TrajectoryGenerator : public Plugin {
                                        const KinematicLimits& limits) const = 0;
 };
 
-/// The limits a generator should use for a robot: the arm's (and the base's) from the model.
+/// The limits a generator should use for a robot: the arm's from the model, then (mobile base)
+/// the two base axes' velocity, acceleration and jerk with position limits -inf / +inf. Throws
+/// throwkit::Error naming the limits file if a limit vector does not have one entry per joint.
 KinematicLimits kinematic_limits(const RobotModel& model);
 
 }  // namespace throwkit

@@ -9,7 +9,7 @@
 
 namespace throwkit::otg {
 
-void append_profile(Trajectory& traj, int i, const Profile& p, double t0) {
+void append_profile(TrajectoryBuilder& traj, int i, const Profile& p, double t0) {
   State s = p.start;
   double t = t0;
   for (int k = 0; k < p.n; ++k) {
@@ -29,20 +29,16 @@ std::string num(double v) {
 
 /// Pads DoF i with a zero-jerk segment up to time t_end (holding its end state's acceleration,
 /// which is zero at rest).
-void pad(Trajectory& traj, int i, const State& end, double t_now, double t_end) {
+void pad(TrajectoryBuilder& traj, int i, const State& end, double t_now, double t_end) {
   if (t_end - t_now > 1e-15) traj.append(i, JerkSegment{t_now, t_end - t_now, end.p, end.v, end.a, 0});
 }
-}  // namespace
 
-TrajectoryResult generate_jerk_limited(const TrajectoryRequest& request,
-                                       const KinematicLimits& limits, const GenerateOptions& opt) {
-  const auto t_start = std::chrono::steady_clock::now();
-  TrajectoryResult res;
-  const int n = limits.dofs();
-  if (n > kMaxDofs) throw Error("jerk-limited generator: " + std::to_string(n) + " DoFs, at most " + std::to_string(kMaxDofs));
-  State s[kMaxDofs], g[kMaxDofs];
-  Limits l[kMaxDofs];
-  for (int i = 0; i < n; ++i) {
+/// The OTG's per-DoF start, target and (scaled) limits. Returns false, with `res` set
+/// (no_profile, the DoF, velocity or acceleration), if a start or target state is outside the
+/// scaled limits.
+bool otg_inputs(const TrajectoryRequest& request, const KinematicLimits& limits,
+                const GenerateOptions& opt, State* s, State* g, Limits* l, TrajectoryResult& res) {
+  for (int i = 0; i < limits.dofs(); ++i) {
     s[i] = {request.start.q[i], request.start.qd[i], request.start.qdd[i]};
     g[i] = {request.target.q[i], request.target.qd[i], request.target.qdd[i]};
     l[i] = {limits.qd_max[i] * opt.velocity_scale, limits.qdd_max[i] * opt.acceleration_scale,
@@ -58,54 +54,83 @@ TrajectoryResult generate_jerk_limited(const TrajectoryRequest& request,
         res.reason = std::string(w) + " state of DoF " + std::to_string(i) + " (v = " + num(x.v) +
                      ", a = " + num(x.a) + ") is outside the scaled limits (v " + num(l[i].v) +
                      ", a " + num(l[i].a) + ")";
-        return res;
+        return false;
       }
     }
   }
-  Otg otg;  // fixed arrays only, nothing cleared on construction: no allocation, no memset
-  const Otg::Output& o = otg.calculate(n, s, g, l);
-  if (o.status != Otg::Status::Ok) {
-    const int i = o.failing_dof;
-    // every Otg failure means no synchronised profile within the kinematic limits
-    res.status = TrajectoryStatus::no_profile;
-    res.failing_dof = i;
-    res.quantity = o.status == Otg::Status::NoProfile ? Quantity::velocity : Quantity::none;
-    if (o.status == Otg::Status::NoProfile)
-      res.reason = "no jerk-limited profile for DoF " + std::to_string(i) +
-                   " (the start or target state cannot be kept within the velocity limit: v " +
-                   num(s[i].v) + ", a " + num(s[i].a) + " -> v " + num(g[i].v) + ", a " + num(g[i].a) + ")";
-    else
-      res.reason = "DoF " + std::to_string(i) + " cannot be synchronised with the others";
-    return res;
+  return true;
+}
+
+/// The result of a failed Otg::calculate: no synchronised profile within the kinematic limits.
+void otg_failure(const Otg::Output& o, const State* s, const State* g, TrajectoryResult& res) {
+  const int i = o.failing_dof;
+  res.status = TrajectoryStatus::no_profile;
+  res.failing_dof = i;
+  res.quantity = o.status == Otg::Status::NoProfile ? Quantity::velocity : Quantity::none;
+  if (o.status == Otg::Status::NoProfile)
+    res.reason = "no jerk-limited profile for DoF " + std::to_string(i) +
+                 " (the start or target state cannot be kept within the velocity limit: v " +
+                 num(s[i].v) + ", a " + num(s[i].a) + " -> v " + num(g[i].v) + ", a " + num(g[i].a) + ")";
+  else
+    res.reason = "DoF " + std::to_string(i) + " cannot be synchronised with the others";
+}
+
+/// Each DoF's time-optimal braking from its target state g[i], padded at rest to the slowest.
+Trajectory braking_tail(int n, const State* g, const Limits* l) {
+  Profile b[kMaxDofs];
+  double tb = 0;
+  for (int i = 0; i < n; ++i) {
+    State x = g[i];
+    brake(x, l[i], b[i]);
+    tb = std::max(tb, b[i].duration());
   }
+  TrajectoryBuilder tail(n);
+  for (int i = 0; i < n; ++i) {
+    append_profile(tail, i, b[i], 0);
+    State e = b[i].end();
+    pad(tail, i, {e.p, 0, 0}, b[i].duration(), tb);
+  }
+  tail.set_times(tb, tb);
+  return tail.build();
+}
+
+/// The synchronised profiles of `o` (each padded to the common duration T) and, if `braking`,
+/// the braking tail from the targets g.
+Trajectory assemble(const Otg::Output& o, const State* g, const Limits* l, bool braking) {
+  const int n = o.dofs;
   const double T = o.duration;
-  Trajectory traj(n);
-  traj.resize(n);
+  TrajectoryBuilder traj(n);
   for (int i = 0; i < n; ++i) {
     append_profile(traj, i, o.profiles[i], 0);
     pad(traj, i, o.profiles[i].end(), o.profiles[i].duration(), T);
   }
   traj.set_times(T, T);
-  if (opt.braking && request.braking) {
-    Profile b[kMaxDofs];
-    double tb = 0;
-    for (int i = 0; i < n; ++i) {
-      State x = g[i];
-      brake(x, l[i], b[i]);
-      tb = std::max(tb, b[i].duration());
-    }
-    Trajectory tail(n);
-    tail.resize(n);
-    for (int i = 0; i < n; ++i) {
-      append_profile(tail, i, b[i], 0);
-      State e = b[i].end();
-      pad(tail, i, {e.p, 0, 0}, b[i].duration(), tb);
-    }
-    tail.set_times(tb, tb);
-    traj.append_trajectory(tail);
-    traj.set_times(T, T + tb);
+  if (braking) {
+    const Trajectory tail = braking_tail(n, g, l);
+    traj.append_tail(tail);
+    traj.set_times(T, T + tail.duration());
   }
-  res.trajectory = std::move(traj);
+  return traj.build();
+}
+}  // namespace
+
+TrajectoryResult generate_jerk_limited(const TrajectoryRequest& request,
+                                       const KinematicLimits& limits, const GenerateOptions& opt) {
+  const auto t_start = std::chrono::steady_clock::now();
+  TrajectoryResult res;
+  const int n = limits.dofs();
+  if (n > kMaxDofs) throw Error("jerk-limited generator: " + std::to_string(n) + " DoFs, at most " + std::to_string(kMaxDofs));
+  State s[kMaxDofs], g[kMaxDofs];
+  Limits l[kMaxDofs];
+  if (!otg_inputs(request, limits, opt, s, g, l, res)) return res;
+  Otg otg;  // fixed arrays only, nothing cleared on construction: no allocation, no memset
+  const Otg::Output& o = otg.calculate(n, s, g, l);
+  if (o.status != Otg::Status::Ok) {
+    otg_failure(o, s, g, res);
+    return res;
+  }
+  const double T = o.duration;
+  res.trajectory = assemble(o, g, l, opt.braking && request.braking);
   // positions: the OTG does not plan around them, so check the whole trajectory here
   KinematicLimits scaled = limits;
   for (int i = 0; i < n; ++i) {

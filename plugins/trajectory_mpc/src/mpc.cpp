@@ -425,10 +425,10 @@ void fix_endpoint(const Nlp& P, std::vector<double>& x) {
   }
 }
 
+/// The grid trajectory of x: N constant-jerk intervals of duration h per DoF.
 Trajectory build(const Nlp& P, const std::vector<double>& x) {
   const double h = x[P.nvar - 1];
-  Trajectory t(P.n);
-  t.resize(P.n);
+  TrajectoryBuilder t(P.n);
   for (int i = 0; i < P.n; ++i) {
     otg::State s{P.s0[i * 3], P.s0[i * 3 + 1], P.s0[i * 3 + 2]};
     for (int k = 0; k < P.N; ++k) {
@@ -438,7 +438,7 @@ Trajectory build(const Nlp& P, const std::vector<double>& x) {
     }
   }
   t.set_times(P.N * h, P.N * h);
-  return t;
+  return t.build();
 }
 
 /// The first failure of a trajectory against every limit the MPC promises (empty `what`: none).
@@ -519,17 +519,17 @@ bool braking_tail(const JointState& from, const KinematicLimits& limits, double 
     otg::brake({from.q[i], from.qd[i], from.qdd[i]}, l, b[i]);
     tb = std::max(tb, b[i].duration());
   }
-  tail = Trajectory(n);
-  tail.resize(n);
+  TrajectoryBuilder t(n);
   for (int i = 0; i < n; ++i) {
     b[i].start = {from.q[i], from.qd[i], from.qdd[i]};
-    otg::append_profile(tail, i, b[i], 0);
+    otg::append_profile(t, i, b[i], 0);
     const otg::State e = b[i].end();
     const double d = b[i].duration();
-    if (tb - d > 1e-15) tail.append(i, JerkSegment{d, tb - d, e.p, 0, 0, 0});
-    if (b[i].n == 0 && tb <= 1e-15) tail.append(i, JerkSegment{0, 0, e.p, 0, 0, 0});
+    if (tb - d > 1e-15) t.append(i, JerkSegment{d, tb - d, e.p, 0, 0, 0});
+    if (b[i].n == 0 && tb <= 1e-15) t.append(i, JerkSegment{0, 0, e.p, 0, 0, 0});
   }
-  tail.set_times(0, tb);
+  t.set_times(0, tb);
+  tail = t.build();
   return true;
 }
 
@@ -585,8 +585,10 @@ struct Checker {
       // the tail starts at the target state, so it can be checked on its own
       last = run(tail, T);
       if (last.what.empty()) {
-        approach.append_trajectory(tail);
-        approach.set_times(T, approach.duration());
+        TrajectoryBuilder full(std::move(approach));
+        full.append_tail(tail);
+        full.set_times(T, full.duration());
+        approach = full.build();
         return last;
       }
     }
@@ -746,10 +748,9 @@ class Generation {
   /// satisfiable (height). Returns false, with the result set, if it is not.
   bool start_admissible() {
     if (!opt_.height_constraint) return true;
-    Trajectory still(n_);
-    still.resize(n_);
+    TrajectoryBuilder still(n_);
     for (int i = 0; i < n_; ++i) still.append(i, JerkSegment{0, 0, request_.start.q[i], 0, 0, 0});
-    const std::string h = check_height(still, robot_, prob_.min_height, 1.0);
+    const std::string h = check_height(still.build(), robot_, prob_.min_height, 1.0);
     if (h.empty()) return true;
     set_failure(res_, TrajectoryStatus::dynamic_limits, -1, Quantity::height);
     res_.reason = "trajectory/mpc: start configuration violates the height constraint: " + h;

@@ -23,7 +23,7 @@ struct GenerateOptions {
 TrajectoryResult generate_jerk_limited(const TrajectoryRequest& request,
                                        const KinematicLimits& limits, const GenerateOptions& opt = {});
 
-/// Appends a profile to DoF i of a trajectory starting at time t0.
-void append_profile(Trajectory& traj, int i, const Profile& p, double t0);
+/// Appends the segments of profile p to DoF i of `traj`, the first starting at time t0 (s).
+void append_profile(TrajectoryBuilder& traj, int i, const Profile& p, double t0);
 
 }  // namespace throwkit::otg
