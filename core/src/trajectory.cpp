@@ -167,9 +167,10 @@ TrajectoryBuilder& TrajectoryBuilder::set_times(double target_time, double durat
 }
 
 Trajectory TrajectoryBuilder::build() {
-  auto fail = [&](const std::string& what) {
-    throw Error("TrajectoryBuilder::build: " + what);
-  };
+  // messages are built only on failure (this runs for every generated trajectory)
+  auto fail = [](const std::string& what) { throw Error("TrajectoryBuilder::build: " + what); };
+  auto dof = [](int i) { return "DoF " + std::to_string(i); };
+  auto seg = [&](int i, size_t k) { return dof(i) + " segment " + std::to_string(k); };
   if (!std::isfinite(duration_) || duration_ < 0)
     fail("duration " + num(duration_) + " s must be finite and >= 0");
   if (!std::isfinite(target_time_) || target_time_ < 0 || target_time_ > duration_)
@@ -177,26 +178,26 @@ Trajectory TrajectoryBuilder::build() {
   const double tol = kTimeTolerance * (1 + duration_);
   for (int i = 0; i < dofs(); ++i) {
     const auto& segs = dofs_[static_cast<size_t>(i)];
-    const std::string d = "DoF " + std::to_string(i);
     if (segs.empty()) {
-      if (duration_ > tol) fail(d + " has no segments but the duration is " + num(duration_) + " s");
+      if (duration_ > tol) fail(dof(i) + " has no segments but the duration is " + num(duration_) + " s");
       continue;
     }
     double t_end = 0;
     for (size_t k = 0; k < segs.size(); ++k) {
       const JerkSegment& s = segs[k];
-      const std::string sk = d + " segment " + std::to_string(k);
       if (!(std::isfinite(s.t0) && std::isfinite(s.duration) && std::isfinite(s.p0) &&
             std::isfinite(s.v0) && std::isfinite(s.a0) && std::isfinite(s.j)))
-        fail(sk + " has a value that is not finite (t0 " + num(s.t0) + ", duration " + num(s.duration) +
-             ", p0 " + num(s.p0) + ", v0 " + num(s.v0) + ", a0 " + num(s.a0) + ", j " + num(s.j) + ")");
-      if (s.duration < 0) fail(sk + " has a negative duration " + num(s.duration) + " s");
+        fail(seg(i, k) + " has a value that is not finite (t0 " + num(s.t0) + ", duration " +
+             num(s.duration) + ", p0 " + num(s.p0) + ", v0 " + num(s.v0) + ", a0 " + num(s.a0) +
+             ", j " + num(s.j) + ")");
+      if (s.duration < 0) fail(seg(i, k) + " has a negative duration " + num(s.duration) + " s");
       if (std::abs(s.t0 - t_end) > tol)
-        fail(sk + " starts at t = " + num(s.t0) + " s, not where the previous one ends (" + num(t_end) + " s)");
+        fail(seg(i, k) + " starts at t = " + num(s.t0) + " s, not where the previous one ends (" +
+             num(t_end) + " s)");
       t_end = s.t0 + s.duration;
     }
     if (std::abs(t_end - duration_) > tol)
-      fail(d + " ends at t = " + num(t_end) + " s, not at the duration " + num(duration_) + " s");
+      fail(dof(i) + " ends at t = " + num(t_end) + " s, not at the duration " + num(duration_) + " s");
   }
   Trajectory t(std::move(dofs_), target_time_, duration_);
   dofs_.clear();
