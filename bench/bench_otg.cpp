@@ -2,7 +2,7 @@
 // velocities/accelerations, limits scaled e^[-2,2]). Own main: prints median, p99 and worst, and
 // as a baseline in the same run the 7-DoF braking-only computation (closed form).
 //   build/bench/bench_otg [count]   (default 20000)
-// Targets (issue 5): <= 20 us median, <= 200 us worst. Ruckig reports 19.8 us mean / 123 us worst
+// Targets: <= 20 us median, <= 200 us worst. Ruckig reports 19.8 us mean / 123 us worst
 // on an i7-8700K (Berscheid & Kroeger, RSS 2021).
 #include <algorithm>
 #include <chrono>

@@ -74,7 +74,7 @@ struct RobotModel {
   std::string base_link, tool_link;
   std::vector<std::string> joint_names;  ///< arm joints, base -> tool
   std::vector<Body> bodies;              ///< one per arm joint, same order
-  Eigen::Isometry3d base_to_first = Eigen::Isometry3d::Identity();  ///< unused (kept identity)
+  Eigen::Isometry3d base_to_first = Eigen::Isometry3d::Identity();  ///< always the identity (the chain starts in the root link frame; Body::parent_to_joint carries the offsets)
   Eigen::Isometry3d tool_offset = Eigen::Isometry3d::Identity();    ///< last body -> tool frame
   Eigen::Isometry3d flange_offset = Eigen::Isometry3d::Identity();  ///< last body -> flange
   JointLimits limits;

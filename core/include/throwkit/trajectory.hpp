@@ -121,7 +121,9 @@ class TrajectoryBuilder {
   double target_time_ = 0, duration_ = 0;
 };
 
-/// Per-DoF kinematic limits as a generator uses them (velocity, acceleration, jerk, positions).
+/// Per-DoF kinematic limits as a generator uses them: symmetric velocity, acceleration and jerk
+/// maxima (> 0; rad/s, rad/s^2, rad/s^3, or m/... for base axes) and the position range
+/// [q_min, q_max] (+-inf allowed; both empty: no position limits).
 struct KinematicLimits {
   Eigen::VectorXd q_min, q_max, qd_max, qdd_max, qddd_max;
   int dofs() const { return static_cast<int>(qd_max.size()); }
@@ -155,7 +157,7 @@ struct TrajectoryResult {
   bool ok = false;     ///< status == TrajectoryStatus::ok
   std::string reason;  ///< why not, naming the DoF and time when there is one; for people only
   Trajectory trajectory;
-  double compute_seconds = 0;
+  double compute_seconds = 0;  ///< wall time of the generation (s)
 };
 
 struct TrajectoryCapabilities {

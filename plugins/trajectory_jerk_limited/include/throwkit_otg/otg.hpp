@@ -53,12 +53,14 @@ namespace throwkit::otg {
 inline constexpr int kMaxSegments = 16;  ///< constant-jerk segments per profile
 inline constexpr int kMaxExtremal = 16;  ///< extremal (minimum-time family) profiles kept per DoF
 
+/// Position, velocity, acceleration of one DoF (its unit, /s, /s^2).
 struct State {
   double p = 0, v = 0, a = 0;
 };
 
+/// Symmetric velocity, acceleration and jerk maxima of one DoF (> 0; unit/s, /s^2, /s^3).
 struct Limits {
-  double v = 0, a = 0, j = 0;  ///< symmetric maxima (> 0)
+  double v = 0, a = 0, j = 0;
 };
 
 /// One DoF: constant-jerk segments from a start state.
@@ -83,8 +85,7 @@ struct Profile {
   }
   /// State at the end of the profile.
   State end() const;
-  /// State at time t in [0, duration()] (clamped; after the end the velocity is extrapolated
-  /// with constant velocity and acceleration as it ends).
+  /// State at time t (s): the start state for t <= 0, the end state for t >= duration().
   State at(double t) const;
   /// Negates every jerk and the start state (mirror image).
   void mirror();

@@ -18,8 +18,13 @@ struct GenerateOptions {
 /// Time-synchronised jerk-limited trajectory from request.start to request.target. The braking
 /// tail brings every DoF to rest with its own time-optimal braking profile (not synchronised:
 /// each DoF stops as fast as it can and then holds still until the slowest has stopped). The whole
-/// trajectory is checked against the position limits; a violation makes the result not ok with
-/// the joint and the time.
+/// trajectory is checked against the (scaled) kinematic limits, positions included. Result: ok;
+/// or no_profile (a start or target state outside the scaled limits: DoF, velocity or
+/// acceleration; no synchronised profile: DoF, velocity or none); or position_limits (DoF,
+/// position; the trajectory is kept and the reason gives the time, before the target or in the
+/// braking tail; any other violation of the check is no_profile with its quantity). The request
+/// is not checked (TrajectoryGenerator::generate does that); more than kMaxDofs DoFs throws
+/// throwkit::Error.
 TrajectoryResult generate_jerk_limited(const TrajectoryRequest& request,
                                        const KinematicLimits& limits, const GenerateOptions& opt = {});
 

@@ -50,7 +50,7 @@ struct Options {
   double ftol_rel = 1e-7;         ///< NLopt stopping tolerance on the duration
   double xtol_rel = 1e-7;
   int max_evaluations = 400;      ///< per SLSQP solve
-  int retries = 2;                ///< re-solves with doubled sample-point margins after a violation
+  int retries = 2;                ///< re-solves with widened sample-point margins after a violation
   bool braking = true;            ///< append the braking tail when the request asks for it
   bool always_optimize = false;   ///< optimise even when the warm start already passes every check
   double verify_dt = 1e-3;        ///< dense check step (s)
@@ -89,13 +89,21 @@ std::string check_height(const Trajectory& traj, const RobotModel& robot, double
 
 /// Minimum-time trajectory from request.start to request.target (see the header comment).
 /// limits: per-DoF kinematic limits (arm joints [+ 2 base DoFs]); torque and Cartesian limits are
-/// the robot model's.
+/// the robot model's. Throws throwkit::Error if the problem has no robot, the limits' DoF count
+/// fits neither the arm nor arm + base, or opt.intervals < 2. Result: ok (the optimised
+/// trajectory, or the jerk-limited warm start when it is valid and at least as fast; the reason
+/// is then a note); otherwise no_profile (no warm start or no braking tail), position_limits,
+/// dynamic_limits (torque, cartesian_speed or height, also a start below the height limit) or
+/// solver_failed (NLopt failed, or its result breaks a kinematic limit), with the failing DoF
+/// and quantity when known. `stats` (optional) receives the call's figures.
 TrajectoryResult generate(const Problem& problem, const TrajectoryRequest& request,
                           const KinematicLimits& limits, const Options& opt = {},
                           Stats* stats = nullptr);
 
-/// Braking tail from `from` (per-DoF otg::brake with limits scaled by `scale`), as a trajectory
-/// starting at t = 0. Returns false if a DoF's acceleration exceeds the scaled limit.
+/// Braking tail from `from` (per-DoF otg::brake with acceleration and jerk limits scaled by
+/// `scale`, each DoF held at rest until the slowest has stopped), as a trajectory starting at
+/// t = 0 whose target time is 0. Returns false (tail untouched) if a DoF's acceleration or
+/// velocity exceeds the scaled limits; throws throwkit::Error above kMaxDofs DoFs.
 bool braking_tail(const JointState& from, const KinematicLimits& limits, double scale,
                   Trajectory& tail);
 
