@@ -209,7 +209,7 @@ int main(int argc, char** argv) {
     std::vector<Case> cases;
     if (planned) {
       PlannerOptions opt = load_planner_options(cfg);
-      Planner planner(*s, opt);
+      Planner planner(s, opt);
       experiments::TargetStream stream(seed);
       int feasible = 0;
       for (int i = 0; i < targets; ++i) {

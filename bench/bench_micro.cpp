@@ -18,12 +18,13 @@
 using namespace throwkit;
 
 namespace {
-Setup& setup_of(const std::string& name) {
-  static std::map<std::string, std::unique_ptr<Setup>> cache;
+std::shared_ptr<Setup> shared_setup_of(const std::string& name) {
+  static std::map<std::string, std::shared_ptr<Setup>> cache;
   auto& s = cache[name];
   if (!s) s = make_setup(load_config(std::string(THROWKIT_SOURCE_DIR) + "/configs/" + name), SetupOptions{.progress = false});
-  return *s;
+  return s;
 }
+Setup& setup_of(const std::string& name) { return *shared_setup_of(name); }
 
 // n targets over the experiment range (TargetStream, seed 42).
 std::vector<Eigen::Vector3d> targets(int n) {
@@ -80,7 +81,7 @@ BENCHMARK(BM_JerkLimited7)->Unit(benchmark::kMicrosecond);
 
 void BM_Matching(benchmark::State& st) {
   Setup& s = setup_of("panda_ball.yaml");
-  Planner planner(s, PlannerOptions{});
+  Planner planner(shared_setup_of("panda_ball.yaml"), PlannerOptions{});
   auto ts = targets(64);
   size_t k = 0, cands = 0;
   for (auto _ : st) {
@@ -96,7 +97,7 @@ void BM_Plan(benchmark::State& st, bool exhaustive) {
   Setup& s = setup_of("panda_ball.yaml");
   PlannerOptions o = load_planner_options(s.config);
   o.exhaustive = exhaustive;
-  Planner planner(s, o);
+  Planner planner(shared_setup_of("panda_ball.yaml"), o);
   auto ts = targets(64);
   size_t k = 0, feasible = 0;
   for (auto _ : st) {

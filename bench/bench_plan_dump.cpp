@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
     using namespace throwkit;
     Config cfg = load_config(config);
     auto setup = make_setup(cfg, SetupOptions{.progress = false});
-    Planner planner(*setup, load_planner_options(cfg));
+    Planner planner(setup, load_planner_options(cfg));
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     for (long i = 0; i < targets; ++i) {

@@ -40,3 +40,10 @@ add_test(NAME out_of_tree_plugin
           -DWORK_DIR=${CMAKE_BINARY_DIR}/out_of_tree_test -P ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/run_test.cmake)
 set_tests_properties(out_of_tree_plugin PROPERTIES TIMEOUT 600
   ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
+
+# The layering and code-shape rules of docs/architecture.md (no plugin header in the core
+# library, no dynamic_cast or thread_local, no plugin CMake touching an application, functions of
+# at most 120 lines), checked on the source tree.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME architecture_rules
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_rules.py ${PROJECT_SOURCE_DIR})

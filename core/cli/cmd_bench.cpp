@@ -54,13 +54,13 @@ CommandRegistration reg_bench(80, [](CLI::App& app) {
     Config cfg = load_config(a->config);
     auto setup = make_setup(cfg, SetupOptions{.progress = !a->json});
     PlannerOptions opt = load_planner_options(cfg);
-    Planner planner(*setup, opt);
+    Planner planner(setup, opt);
     PlannerOptions ex_opt = opt;
     ex_opt.exhaustive = true;
-    Planner exhaustive(*setup, ex_opt);
+    Planner exhaustive(setup, ex_opt);
     PlannerOptions nocap_opt = opt;
     nocap_opt.cartesian_limit = false;
-    Planner nocap(*setup, nocap_opt);
+    Planner nocap(setup, nocap_opt);
 
     experiments::TargetStream stream(a->seed);
     std::vector<Eigen::Vector3d> targets;

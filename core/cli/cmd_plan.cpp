@@ -33,7 +33,7 @@ CommandRegistration reg_plan(40, [](CLI::App& app) {
     auto setup = make_setup(cfg, SetupOptions{.progress = !a->json});
     PlannerOptions opt = load_planner_options(cfg);
     if (a->exhaustive) opt.exhaustive = true;
-    Planner planner(*setup, opt);
+    Planner planner(setup, opt);
     ThrowQuery q = planner.make_query(target, start);
     ThrowPlan plan = planner.plan(q);
     nlohmann::json j = plan_json(plan, setup->robot);

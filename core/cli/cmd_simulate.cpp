@@ -38,7 +38,7 @@ CommandRegistration reg_simulate(45, [](CLI::App& app) {
     const Eigen::VectorXd start = parse_state(a->state);
     auto setup = make_setup(cfg, SetupOptions{.progress = !a->json});
     const std::shared_ptr<const Simulator> sim = experiments::simulator_for(*setup);
-    Planner planner(*setup, load_planner_options(cfg));
+    Planner planner(setup, load_planner_options(cfg));
     ThrowPlan plan = planner.plan(planner.make_query(target, start));
     if (!plan.feasible) {
       if (a->json) print_json({{"feasible", false}, {"reason", plan.reason}});

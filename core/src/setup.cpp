@@ -4,8 +4,8 @@
 
 namespace throwkit {
 
-std::unique_ptr<Setup> make_setup(const Config& config, const SetupOptions& opt) {
-  auto s = std::make_unique<Setup>();
+std::shared_ptr<Setup> make_setup(const Config& config, const SetupOptions& opt) {
+  auto s = std::make_shared<Setup>();
   s->config = config;
   s->robot = load_robot_model(config.robot_urdf, config.robot_limits, config.tool_link);
   s->object = load_object_model(config.object_file);

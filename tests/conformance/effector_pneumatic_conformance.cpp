@@ -55,7 +55,7 @@ THROWKIT_CONFORMANCE_SUITE(EffectorStaticRelease, "effector");
 class EffectorStaticReleasePlanning : public SpecTest {
  protected:
   std::shared_ptr<EndEffector> e;
-  std::unique_ptr<throwkit::Setup> s;
+  std::shared_ptr<throwkit::Setup> s;
   ThrowQuery q;
   void SetUp() override {
     e = make_under_test<EndEffector>(GetParam());

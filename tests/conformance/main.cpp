@@ -25,7 +25,7 @@ std::vector<Spec> specs_of_kind(const std::string& kind) {
 }
 
 throwkit::Setup& setup_for(const Spec& spec, bool with_brt) {
-  static std::map<std::pair<std::string, bool>, std::unique_ptr<Setup>> cache;
+  static std::map<std::pair<std::string, bool>, std::shared_ptr<Setup>> cache;
   auto key = std::make_pair(spec.config, with_brt);
   auto it = cache.find(key);
   if (it != cache.end()) return *it->second;

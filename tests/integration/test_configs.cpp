@@ -13,7 +13,7 @@ TEST_P(ShippedConfig, PlansItsDefaultTarget) {
   Config cfg = load_config(std::string(THROWKIT_SOURCE_DIR) + "/configs/" + GetParam());
   ASSERT_TRUE(cfg.default_target.has_value());
   auto setup = make_setup(cfg, SetupOptions{.progress = false});
-  Planner planner(*setup, load_planner_options(cfg));
+  Planner planner(setup, load_planner_options(cfg));
   ThrowPlan p = planner.plan(planner.make_query(*cfg.default_target));
   ASSERT_TRUE(p.feasible) << GetParam() << ": " << p.reason;
   auto v = verify(p.trajectory, setup->robot, VerifyOptions{.payload_mass = setup->object.mass});

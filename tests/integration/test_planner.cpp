@@ -28,14 +28,14 @@ namespace {
 const std::string kSrc = THROWKIT_SOURCE_DIR;
 
 struct Fixture {
-  std::unique_ptr<Setup> setup;
+  std::shared_ptr<Setup> setup;
   std::unique_ptr<Planner> planner;
   explicit Fixture(const std::string& cfg, bool exhaustive = false) {
     Config c = load_config(kSrc + "/" + cfg);
     setup = make_setup(c, SetupOptions{.progress = false});
     PlannerOptions o = load_planner_options(c);
     o.exhaustive = exhaustive;
-    planner = std::make_unique<Planner>(*setup, o);
+    planner = std::make_unique<Planner>(setup, o);
   }
 };
 
@@ -145,7 +145,7 @@ TEST(Planner, RetimedApproachesKeepTheCartesianCap) {
     Fixture f("configs/panda_ball.yaml");
     PlannerOptions o = load_planner_options(f.setup->config);
     o.retime_for_cartesian = false;
-    f.planner = std::make_unique<Planner>(*f.setup, o);
+    f.planner = std::make_unique<Planner>(f.setup, o);
     return f;
   }();
   const RobotModel& m = on.setup->robot;
@@ -300,7 +300,7 @@ Fixture with_options(const std::string& cfg, const std::function<void(PlannerOpt
   Fixture f(cfg);
   PlannerOptions o = load_planner_options(f.setup->config);
   edit(o);
-  f.planner = std::make_unique<Planner>(*f.setup, o);
+  f.planner = std::make_unique<Planner>(f.setup, o);
   return f;
 }
 }  // namespace
@@ -400,7 +400,7 @@ TEST(PlannerStatus, CommandBeforeTheStartWhileMoving) {
   Config c = load_config(kSrc + "/configs/panda_ball.yaml");
   c.effector.params = YAML::Load("{delay_nominal: 1.5, delay_min: 1.45, delay_max: 1.55}");
   auto setup = make_setup(c, SetupOptions{.progress = false});
-  Planner planner(*setup, load_planner_options(c));
+  Planner planner(setup, load_planner_options(c));
   ThrowQuery q = planner.make_query(*c.default_target);
   ThrowPlan rest = planner.plan(q);
   ASSERT_EQ(rest.status, PlanStatus::ok) << rest.reason;

@@ -59,7 +59,7 @@ Tally check_config(const std::string& cfg_name, const std::vector<Eigen::Vector3
   auto setup = make_setup(cfg, SetupOptions{.progress = false});
   PlannerOptions opt = load_planner_options(cfg);
   EXPECT_TRUE(opt.robust) << cfg_name;
-  Planner planner(*setup, opt);
+  Planner planner(setup, opt);
   RobotWorkspace ws(setup->robot);
   const ObjectModel& obj = setup->object;
   VerifyOptions vopt;
@@ -123,7 +123,7 @@ Tally check_config(const std::string& cfg_name, const std::vector<Eigen::Vector3
 int feasible_count(const std::string& cfg_name, const std::vector<Eigen::Vector3d>& targets) {
   Config cfg = load_config(kSrc + "/configs/" + cfg_name);
   auto setup = make_setup(cfg, SetupOptions{.progress = false});
-  Planner planner(*setup, load_planner_options(cfg));
+  Planner planner(setup, load_planner_options(cfg));
   int n = 0;
   for (const auto& t : targets) n += planner.plan(planner.make_query(t)).feasible;
   return n;

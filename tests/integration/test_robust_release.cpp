@@ -44,7 +44,7 @@ void check_config(const std::string& cfg_name, double k_drag, int n_targets, uns
   auto setup = make_setup(cfg, SetupOptions{.progress = false});
   PlannerOptions opt = load_planner_options(cfg);
   ASSERT_TRUE(opt.robust);
-  Planner planner(*setup, opt);
+  Planner planner(setup, opt);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> dist(0.6, 1.3), height(-0.3, -0.05), az(-M_PI, M_PI);
   int feasible = 0;
@@ -92,7 +92,7 @@ TEST(RobustRelease, CardboardBoxWithDragWindowCoversDelayWindow) {
 TEST(RobustRelease, NonRobustPlanReportsItsNarrowWindow) {
   Config cfg = load_config(kSrc + "/configs/panda_ball.yaml");
   auto setup = make_setup(cfg, SetupOptions{.progress = false});
-  Planner planner(*setup, load_planner_options(cfg));
+  Planner planner(setup, load_planner_options(cfg));
   ThrowPlan p = planner.plan(planner.make_query(*cfg.default_target));
   ASSERT_TRUE(p.feasible) << p.reason;
   EXPECT_FALSE(p.release.gravity_following);

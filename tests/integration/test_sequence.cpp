@@ -32,7 +32,7 @@ const std::string kConfig = std::string(THROWKIT_SOURCE_DIR) + "/configs/panda_p
 const std::string kPoses = std::string(THROWKIT_SOURCE_DIR) + "/configs/pneumatic_sequence_poses.yaml";
 
 struct Fixture {
-  std::unique_ptr<Setup> setup;
+  std::shared_ptr<Setup> setup;
   SequencePoses poses;
   SequenceResult result;
 };

@@ -30,7 +30,7 @@ using fcl_check::CollisionChecker;
 namespace {
 
 throwkit::Setup& panda() {
-  static std::unique_ptr<throwkit::Setup> s = [] {
+  static std::shared_ptr<throwkit::Setup> s = [] {
     Config cfg = load_config(std::string(THROWKIT_SOURCE_DIR) + "/configs/panda_ball.yaml");
     return make_setup(cfg, SetupOptions{.load_plugins = false, .progress = false});
   }();

@@ -317,7 +317,7 @@ TEST(PneumaticIk, ReachesRandomToolAxisPosesCheckedByForwardKinematics) {
 // ------------------------------------------------------------------------------- planning
 namespace {
 struct Planned {
-  std::unique_ptr<Setup> setup;
+  std::shared_ptr<Setup> setup;
   ThrowPlan plan;
 };
 
@@ -617,7 +617,7 @@ TEST(PneumaticEffectorPlugin, RejectsMovingArmsOffAxisAndOutOfRangeRequests) {
 namespace {
 class PneumaticEffectorModel : public ::testing::Test {
  protected:
-  std::unique_ptr<throwkit::Setup> s;
+  std::shared_ptr<throwkit::Setup> s;
   std::shared_ptr<EndEffector> e;
   std::unique_ptr<PneumaticLauncher> pe;
   void SetUp() override {

@@ -129,9 +129,10 @@ double duration_lower_bound(const JointState& start, const Eigen::VectorXd& q,
 
 class Planner {
  public:
-  /// Keeps a reference to `setup` (it must outlive the Planner). Throws throwkit::Error when the
-  /// setup lacks a flight, trajectory or effector plugin, or (moving release) a proposer.
-  Planner(const Setup& setup, PlannerOptions options);
+  /// Shares ownership of `setup` (several Planners, e.g. one per thread, may share one). Throws
+  /// throwkit::Error when the setup is null or lacks a flight, trajectory or effector plugin, or
+  /// (moving release) a proposer.
+  Planner(std::shared_ptr<const Setup> setup, PlannerOptions options);
   ~Planner();
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;
@@ -153,7 +154,8 @@ class Planner {
   const Setup& setup() const { return setup_; }
 
  private:
-  const Setup& setup_;
+  std::shared_ptr<const Setup> owner_;
+  const Setup& setup_;  ///< *owner_
   PlannerOptions opt_;
   KinematicLimits limits_;
   std::unique_ptr<planning::PlannerWorkspace> ws_;  ///< scratch memory of plan() (one call at a time)

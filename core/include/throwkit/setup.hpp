@@ -23,7 +23,13 @@ struct SetupOptions {
   bool progress = true;
 };
 
+/// Immutable once make_setup returns it, and shared by pointer (Planners keep a shared_ptr).
+/// Not copyable: its plugin context points at its own robot, object and environment.
 struct Setup {
+  Setup() = default;
+  Setup(const Setup&) = delete;
+  Setup& operator=(const Setup&) = delete;
+
   Config config;
   RobotModel robot;
   ObjectModel object;
@@ -36,7 +42,9 @@ struct Setup {
   std::shared_ptr<Simulator> simulator;
 };
 
-std::unique_ptr<Setup> make_setup(const Config& config, const SetupOptions& opt = {});
+/// Loads everything `config` describes (robot, object, plugins, offline data). Throws
+/// throwkit::Error naming the file and key on bad input or a missing plugin.
+std::shared_ptr<Setup> make_setup(const Config& config, const SetupOptions& opt = {});
 
 /// Builds or loads the BRT for a setup's flight model and object (implemented with the BRT).
 std::shared_ptr<const Brt> setup_brt(const Setup& setup, bool progress);

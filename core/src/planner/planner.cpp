@@ -64,9 +64,16 @@ ThrowQuery checked_query(const RobotModel& m, const ThrowQuery& query) {
   return q;
 }
 
-Planner::Planner(const Setup& setup, PlannerOptions options)
-    : setup_(setup), opt_(std::move(options)), limits_(kinematic_limits(setup.robot)),
-      ws_(std::make_unique<planning::PlannerWorkspace>(setup.robot)) {
+namespace {
+std::shared_ptr<const Setup> non_null(std::shared_ptr<const Setup> setup) {
+  if (!setup) throw Error("planner: no setup (null pointer); build one with make_setup(config)");
+  return setup;
+}
+}  // namespace
+
+Planner::Planner(std::shared_ptr<const Setup> setup, PlannerOptions options)
+    : owner_(non_null(std::move(setup))), setup_(*owner_), opt_(std::move(options)),
+      limits_(kinematic_limits(setup_.robot)), ws_(std::make_unique<planning::PlannerWorkspace>(setup_.robot)) {
   if (!setup_.flight || !setup_.trajectory || !setup_.effector)
     throw Error("planner: the setup has no flight, trajectory or effector plugin loaded");
   bool proposes = false;

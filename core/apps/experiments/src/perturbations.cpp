@@ -146,7 +146,7 @@ PerturbationsResult run_perturbations_config(const std::string& file, const Pert
                        "use bench table1 --nominal for the pneumatic configs");
   auto setup = make_setup(cfg, SetupOptions{.progress = o.progress});
   const std::shared_ptr<const Simulator> sim = simulator_for(*setup);
-  Planner planner(*setup, load_planner_options(cfg));
+  Planner planner(setup, load_planner_options(cfg));
   res.targets = o.targets;
   res.rows.assign(perturbation_rows().size(), PerturbationStats{});
   const ExperimentRange range;

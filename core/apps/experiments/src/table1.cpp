@@ -148,7 +148,7 @@ Table1Row run_table1_config(const std::string& file, const Table1Options& o) {
   res.pneumatic = setup->effector && setup->effector->capabilities().static_release;
   res.object = setup->object.name;
   const std::shared_ptr<const Simulator> sim = simulator_for(*setup);
-  Planner planner(*setup, load_planner_options(cfg));
+  Planner planner(setup, load_planner_options(cfg));
   res.robust = planner.options().robust;
   if (res.pneumatic) {
     if (!cfg.default_target)
