@@ -277,6 +277,14 @@ TrajectoryResult TrajectoryGenerator::generate(const TrajectoryRequest& request,
   TrajectoryResult r = do_generate(request, limits);
   const auto t1 = std::chrono::steady_clock::now();
   if (r.compute_seconds == 0) r.compute_seconds = std::chrono::duration<double>(t1 - t0).count();
+  // The result's contract, for every plugin (callers decide on status): ok exactly when the
+  // status is ok, and a failing DoF that exists.
+  if (r.ok != (r.status == TrajectoryStatus::ok))
+    throw Error(who() + "returned ok = " + (r.ok ? "true" : "false") +
+                " with a status that says otherwise; a generator must set ok == (status == ok)");
+  if (r.failing_dof < -1 || r.failing_dof >= n)
+    throw Error(who() + "returned failing_dof " + std::to_string(r.failing_dof) + " for " + std::to_string(n) +
+                " DoFs (expected -1 or 0.." + std::to_string(n - 1) + ")");
   return r;
 }
 

@@ -1,6 +1,7 @@
 // TrajectoryBuilder: a built trajectory holds exactly the segments and times given; append_tail
 // shifts the tail to the current end; build() refuses (throwkit::Error naming the DoF, the
 // segment and the value) non-contiguous or non-finite segments, bad times and DoF counts.
+// TrajectoryGenerator::generate refuses a plugin result whose ok and status disagree.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -143,5 +144,60 @@ TEST(TrajectoryBuilder, RefusesBadTrajectories) {
     TrajectoryBuilder b(1);
     b.set_times(0.0, std::numeric_limits<double>::infinity());
     expect_build_error(std::move(b), {"duration", "inf"});
+  }
+}
+
+namespace {
+/// A generator that returns whatever result it is given (to test the interface's contract check).
+class CannedGenerator : public TrajectoryGenerator {
+ public:
+  explicit CannedGenerator(TrajectoryResult r) : r_(std::move(r)) {}
+  void configure(const PluginContext&, const YamlReader&) override {}
+  TrajectoryCapabilities capabilities() const override { return {}; }
+
+ private:
+  TrajectoryResult do_generate(const TrajectoryRequest&, const KinematicLimits&) const override { return r_; }
+  TrajectoryResult r_;
+};
+
+KinematicLimits one_dof_limits() {
+  KinematicLimits l;
+  l.qd_max = Eigen::VectorXd::Constant(1, 1.0);
+  l.qdd_max = Eigen::VectorXd::Constant(1, 2.0);
+  l.qddd_max = Eigen::VectorXd::Constant(1, 10.0);
+  return l;
+}
+
+TrajectoryRequest one_dof_request() {
+  TrajectoryRequest q;
+  q.start = JointState::zeros(1);
+  q.target = JointState::zeros(1);
+  q.target.q[0] = 0.5;
+  return q;
+}
+}  // namespace
+
+TEST(TrajectoryGenerator, RefusesResultsWhoseOkAndStatusDisagree) {
+  TrajectoryResult consistent;
+  consistent.status = TrajectoryStatus::no_profile;
+  consistent.failing_dof = 0;
+  EXPECT_NO_THROW(CannedGenerator(consistent).generate(one_dof_request(), one_dof_limits()));
+
+  TrajectoryResult ok_without_status;  // a plugin that sets only the old flag
+  ok_without_status.ok = true;
+  try {
+    CannedGenerator(ok_without_status).generate(one_dof_request(), one_dof_limits());
+    ADD_FAILURE() << "no error for ok = true with status no_profile";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ok == (status == ok)"), std::string::npos) << e.what();
+  }
+
+  TrajectoryResult bad_dof;
+  bad_dof.failing_dof = 3;
+  try {
+    CannedGenerator(bad_dof).generate(one_dof_request(), one_dof_limits());
+    ADD_FAILURE() << "no error for failing_dof 3 of 1 DoF";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("failing_dof 3"), std::string::npos) << e.what();
   }
 }
