@@ -132,7 +132,7 @@ struct BrtParams {
 ///     max_rdot: 5.0          # m/s
 ///     max_zdot: 5.0          # m/s
 ///     landing: {positions: 6, speeds: 18, angles: 20, speed_range: [1.0, 7.0],
-///               max_descent_deg: 85, entry_depth: <box depth>, opening_margin: 0.0}
+///               max_descent_deg: 85, entry_depth: (box depth), opening_margin: 0.0}
 ///     bins:  {z_range: [-1.5, 3.0], z_step: 0.05, gamma_range_deg: [-30, 85], gamma_step_deg: 5}
 ///     index: {z_range: [-1.5, 3.0], z_step: 0.05, gamma_range_deg: [-30, 87.5],
 ///             gamma_step_deg: 2.5, speed_range: [0.1, 7.1], speed_step: 0.05, dt: 0.005}
