@@ -9,6 +9,7 @@
 #include <map>
 
 #include "command.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/planner.hpp"
 #include "throwkit/progress.hpp"
@@ -110,6 +111,7 @@ CommandRegistration reg_bench(80, [](CLI::App& app) {
       replan_ok += p.feasible;
     }
     nlohmann::json j = {
+        {"schema_version", kOutputSchemaVersion},
         {"config", cfg.file},
         {"targets", targets.size()},
         {"median_ms", percentile(lat, 0.5)},
@@ -130,14 +132,16 @@ CommandRegistration reg_bench(80, [](CLI::App& app) {
     nlohmann::json st = nlohmann::json::object();
     for (const auto& [k, v] : stages) st[k] = {{"median_ms", percentile(v, 0.5)}, {"p99_ms", percentile(v, 0.99)}};
     j["stage_ms"] = st;
+    j = rounded(j);
     if (a->json) {
       print_json(j);
     } else {
-      std::cout << "plan latency over " << targets.size() << " targets: median " << j["median_ms"] << " ms, p99 "
-                << j["p99_ms"] << " ms (exhaustive: median " << j["exhaustive_median_ms"] << " ms, x"
-                << j["speedup_vs_exhaustive"] << ")\nfeasible share " << j["feasible_share"]
-                << " (without the Cartesian limit: " << j["feasible_share_without_cartesian_limit"]
-                << ")\nreplanning " << j["replan_hz"] << " Hz (moving box, " << a->replan_steps << " steps)\n";
+      auto f = [&](const char* key, int decimals) { return fmt_fixed(j[key].is_number() ? j[key].get<double>() : NAN, decimals); };
+      std::cout << "plan latency over " << targets.size() << " targets: median " << f("median_ms", 3) << " ms, p99 "
+                << f("p99_ms", 3) << " ms (exhaustive: median " << f("exhaustive_median_ms", 3) << " ms, x"
+                << f("speedup_vs_exhaustive", 1) << ")\nfeasible share " << f("feasible_share", 3)
+                << " (without the Cartesian limit: " << f("feasible_share_without_cartesian_limit", 3)
+                << ")\nreplanning " << f("replan_hz", 1) << " Hz (moving box, " << a->replan_steps << " steps)\n";
     }
   });
 });

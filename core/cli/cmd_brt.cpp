@@ -8,6 +8,7 @@
 #include <iomanip>
 
 #include "command.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/brt.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
@@ -62,6 +63,7 @@ void run_build(const BrtOptions& o) {
   const LandingSet& ls = b.landing();
   if (o.json) {
     nlohmann::json j;
+    j["schema_version"] = kOutputSchemaVersion;
     j["config"] = l.config.file;
     j["flight"] = l.flight->alias();
     j["object"] = l.object.name;
@@ -76,7 +78,7 @@ void run_build(const BrtOptions& o) {
     j["landing"] = {{"half_opening", ls.half_opening}, {"entry_depth", ls.entry_depth},
                     {"speed_range", {ls.speed_min, ls.speed_max}},
                     {"max_descent_deg", ls.max_descent * 180 / 3.14159265358979323846}};
-    print_json(j);
+    print_json(rounded(j));
     return;
   }
   auto& os = std::cout;

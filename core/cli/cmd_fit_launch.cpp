@@ -16,6 +16,7 @@
 
 #include "throwkit/build_paths.hpp"
 #include "command.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/object_model.hpp"
 #include "throwkit_pneumatic/launch_model.hpp"
@@ -68,7 +69,7 @@ void run_fit(const FitOptions& o) {
                    {"pressure_range_bar", {r.pressure_min, r.pressure_max}}});
   }
   if (o.json) {
-    print_json({{"log", o.log}, {"models", out}});
+    print_json(rounded({{"schema_version", kOutputSchemaVersion}, {"log", o.log}, {"models", out}}));
     return;
   }
   std::cout << "learned launch model (ridge regression, polynomial degree " << o.degree << ") from " << o.log << "\n";

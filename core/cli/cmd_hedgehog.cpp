@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "command.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/feasibility.hpp"
@@ -80,6 +81,7 @@ void run_build(const HhOptions& o) {
   const auto& st = l.hh->stats();
   if (o.json) {
     nlohmann::json j;
+    j["schema_version"] = kOutputSchemaVersion;
     j["samples"] = st.samples;
     j["cells"] = st.cells;
     j["filled"] = st.filled;
@@ -90,7 +92,7 @@ void run_build(const HhOptions& o) {
     j["singular"] = st.singular;
     j["cartesian_cap"] = l.params.cartesian_cap;
     j["cache_key"] = st.cache_key;
-    print_json(j);
+    print_json(rounded(j));
     return;
   }
   std::cout << "velocity hedgehog of " << l.robot.name << "\n"
@@ -98,7 +100,7 @@ void run_build(const HhOptions& o) {
             << st.singular << " dropped as near-singular)\n"
             << "  cells:    " << st.cells << " (" << st.filled << " filled)\n"
             << "  build:    " << st.seconds << " s"
-            << (st.from_cache ? " (loaded from cache in " + std::to_string(l.seconds) + " s)" : "")
+            << (st.from_cache ? " (loaded from cache in " + fmt_fixed(l.seconds, 3) + " s)" : "")
             << "\n";
 }
 
@@ -156,11 +158,12 @@ void run_export(const HhOptions& o) {
       }
   if (o.format == "json") {
     nlohmann::json j;
+    j["schema_version"] = kOutputSchemaVersion;
     j["robot"] = l.robot.name;
     j["cartesian_cap"] = P.cartesian_cap;
     j["samples"] = P.samples;
     j["cells"] = cells;
-    os << j.dump(1) << "\n";
+    os << rounded(j).dump(1) << "\n";
   }
 }
 

@@ -36,14 +36,14 @@ CommandRegistration reg_plan(40, [](CLI::App& app) {
     Planner planner(setup, opt);
     ThrowQuery q = planner.make_query(target, start);
     ThrowPlan plan = planner.plan(q);
-    nlohmann::json j = plan_json(plan, setup->robot);
+    nlohmann::json j = plan_json(plan, *setup);
     if (!a->out.empty()) {
       std::ofstream o(a->out + ".tmp");
       o << j.dump(1) << "\n";
       o.close();
       if (!o || std::rename((a->out + ".tmp").c_str(), a->out.c_str()) != 0) throw Error("cannot write " + a->out);
     }
-    if (plan.feasible && !a->csv.empty()) write_trajectory_csv(plan, a->csv);
+    if (plan.feasible && !a->csv.empty()) write_trajectory_csv(plan, setup->robot, a->csv);
     if (plan.feasible && !a->plot.empty()) write_plan_svg(plan, setup->robot, *setup->flight, a->plot);
     if (a->json) {
       print_json(j);

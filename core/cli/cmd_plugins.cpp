@@ -1,5 +1,6 @@
 // `throwkit plugins [--json]`: every loaded plugin with its kind, library and capabilities.
 #include "command.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/end_effector.hpp"
 #include "throwkit/feasibility.hpp"
 #include "throwkit/flight_model.hpp"
@@ -52,7 +53,7 @@ CommandRegistration reg_plugins(10, [](CLI::App& app) {
                      {"class", p.class_name}, {"capabilities", cap}});
     }
     if (*json) {
-      print_json({{"plugins", out}, {"errors", reg.errors()},
+      print_json({{"schema_version", kOutputSchemaVersion}, {"plugins", out}, {"errors", reg.errors()},
                   {"search_path", PluginRegistry::default_search_path()}});
     } else {
       for (const auto& p : out)

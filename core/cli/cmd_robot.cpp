@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/robot_model.hpp"
 
@@ -46,6 +47,7 @@ void run_fk(const FkOptions& o) {
 
   if (o.json) {
     nlohmann::json j;
+    j["schema_version"] = kOutputSchemaVersion;
     j["robot"] = model.name;
     j["base_link"] = model.base_link;
     j["tool_link"] = model.tool_link;
@@ -54,7 +56,7 @@ void run_fk(const FkOptions& o) {
     j["rotation"] = rot_json(tool.linear());
     j["flange"] = {{"position", vec_json(flange.translation())},
                    {"rotation", rot_json(flange.linear())}};
-    print_json(j);
+    print_json(rounded(j));
     return;
   }
   auto& os = std::cout;

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "command.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/setup.hpp"
 #include "throwkit_apps/sequence.hpp"
@@ -32,7 +33,8 @@ CommandRegistration reg_sequence(45, [](CLI::App& app) {
     auto setup = make_setup(cfg, SetupOptions{.progress = !a->json});
     const SequencePoses poses = load_sequence_poses(a->poses, setup->robot.dof());
     const SequenceResult r = plan_sequence(*setup, poses);
-    const nlohmann::json j = sequence_json(r, setup->robot, a->dt);
+    nlohmann::json j = rounded(sequence_json(r, setup->robot, a->dt));
+    j["schema_version"] = kOutputSchemaVersion;
     if (!a->out.empty()) {
       std::ofstream o(a->out + ".tmp");
       o << j.dump(1) << "\n";

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "command.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/planner.hpp"
 #include "throwkit/setup.hpp"
@@ -41,8 +42,10 @@ CommandRegistration reg_simulate(45, [](CLI::App& app) {
     Planner planner(setup, load_planner_options(cfg));
     ThrowPlan plan = planner.plan(planner.make_query(target, start));
     if (!plan.feasible) {
-      if (a->json) print_json({{"feasible", false}, {"reason", plan.reason}});
-      std::cerr << "throwkit: infeasible: " << plan.reason << "\n";
+      if (a->json)
+        print_json({{"schema_version", kOutputSchemaVersion}, {"feasible", false}, {"status", to_string(plan.status)},
+                    {"reason", plan.reason}});
+      std::cerr << "throwkit: infeasible (" << to_string(plan.status) << "): " << plan.reason << "\n";
       throw Exit{kExitInfeasible};
     }
     experiments::PerturbationModel model = experiments::PerturbationModel::for_plan(
@@ -50,7 +53,10 @@ CommandRegistration reg_simulate(45, [](CLI::App& app) {
     model.enabled = !a->nominal;
     experiments::TrialSummary s = experiments::run_trials(*sim, plan, model, a->trials, a->seed, !a->json);
     if (a->json) {
-      nlohmann::json j = {{"trials", s.trials},
+      nlohmann::json j = {{"schema_version", kOutputSchemaVersion},
+                          {"feasible", true},
+                          {"status", to_string(plan.status)},
+                          {"trials", s.trials},
                           {"successes", s.successes},
                           {"success_rate", s.success_rate},
                           {"landing_errors", s.landing_errors},
@@ -79,14 +85,15 @@ CommandRegistration reg_simulate(45, [](CLI::App& app) {
                             {"max_tracking_error", r.outcome.max_tracking_error}});
         j["details"] = trials;
       }
-      print_json(j);
+      print_json(rounded(j));
     } else {
-      std::cout << "simulated " << s.trials << " trial(s) of the throw to (" << target.transpose()
+      std::cout << "simulated " << s.trials << " trial(s) of the throw to (" << fmt_fixed(target, 3)
                 << ") in " << sim->alias() << (a->nominal ? " without perturbations" : " with seeded perturbations")
                 << " (seed " << a->seed << ")\n"
-                << "  in the box: " << s.successes << " / " << s.trials << " (" << 100.0 * s.success_rate << " %)\n"
-                << "  landing error: mean " << 100 * s.landing_error_mean << " cm, std " << 100 * s.landing_error_std
-                << " cm, range " << 100 * s.landing_error_min << " .. " << 100 * s.landing_error_max << " cm\n";
+                << "  in the box: " << s.successes << " / " << s.trials << " (" << fmt_fixed(100.0 * s.success_rate, 1) << " %)\n"
+                << "  landing error: mean " << fmt_fixed(100 * s.landing_error_mean, 2) << " cm, std "
+                << fmt_fixed(100 * s.landing_error_std, 2) << " cm, range " << fmt_fixed(100 * s.landing_error_min, 2)
+                << " .. " << fmt_fixed(100 * s.landing_error_max, 2) << " cm\n";
       if (s.failures_unstable) std::cout << "  unstable simulations: " << s.failures_unstable << "\n";
       if (s.trials == 1 && !s.results[0].outcome.reason.empty())
         std::cout << "  outcome: " << s.results[0].outcome.reason << "\n";

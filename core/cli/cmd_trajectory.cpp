@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "command.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/registry.hpp"
@@ -60,6 +61,7 @@ void run(const TrajOptions& o) {
   }
   const Trajectory& tr = r.trajectory;
   nlohmann::json j;
+  j["schema_version"] = kOutputSchemaVersion;
   j["generator"] = gen->alias();
   j["duration"] = tr.target_time();
   j["total_duration"] = tr.duration();
@@ -82,10 +84,10 @@ void run(const TrajOptions& o) {
   j["qdd"] = qdd;
   j["limits"] = {{"velocity", vec(lim.qd_max)}, {"acceleration", vec(lim.qdd_max)}, {"jerk", vec(lim.qddd_max)}};
   if (o.json) {
-    print_json(j);
+    print_json(rounded(j));
   } else {
-    std::cout << "trajectory by " << gen->alias() << ": target reached at " << tr.target_time()
-              << " s, at rest at " << tr.duration() << " s (" << steps + 1 << " samples every " << o.dt
+    std::cout << "trajectory by " << gen->alias() << ": target reached at " << fmt_fixed(tr.target_time(), 3)
+              << " s, at rest at " << fmt_fixed(tr.duration(), 3) << " s (" << steps + 1 << " samples every " << o.dt
               << " s; --json prints them)\n";
   }
 }

@@ -108,12 +108,25 @@ TEST(Planner, EveryPlanAcrossTheExperimentRangeIsVerified) {
       }
     }
     // plan JSON carries what the issue names
-    auto j = plan_json(p, m);
-    for (auto key : {"feasible", "reason", "release", "predicted_landing", "gripper_command_time", "candidates",
-                     "timing_ms", "trajectory"})
+    auto j = plan_json(p, *f.setup);
+    for (auto key : {"schema_version", "feasible", "reason", "release", "predicted_landing", "gripper_command_time",
+                     "candidates", "timing_ms", "trajectory", "joint_names", "flight", "tool_path"})
       EXPECT_TRUE(j.contains(key)) << key;
     const int ri = j["trajectory"]["release_index"];
     EXPECT_NEAR(j["trajectory"]["t"][ri].get<double>(), p.release.time, p.dt);
+    EXPECT_EQ(j["joint_names"].size(), static_cast<size_t>(m.dof()));
+    // the sampled flight starts at the release and ends at the predicted landing (to the JSON's 1e-6 m)
+    const auto& fl = j["flight"]["position"];
+    ASSERT_GE(fl.size(), 2u);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(fl.front()[a].get<double>(), p.release.position[a], 2e-6);
+      EXPECT_NEAR(fl.back()[a].get<double>(), p.predicted_landing[a], 2e-6);
+    }
+    // the tool path's object centre at the release sample is (within one JSON step) the release position
+    const auto& oc = j["tool_path"]["object_centre"];
+    ASSERT_EQ(oc.size(), j["trajectory"]["t"].size());
+    Eigen::Vector3d at(oc[ri][0].get<double>(), oc[ri][1].get<double>(), oc[ri][2].get<double>());
+    EXPECT_LT((at - p.release.position).norm(), p.release.velocity.norm() * p.dt + 1e-5);
   }
   std::printf("feasible: %d of %zu targets\n", feasible, targets.size());
   EXPECT_GT(feasible, static_cast<int>(targets.size()) / 4) << "most of the experiment range should be throwable";

@@ -1,18 +1,35 @@
 #pragma once
 // ThrowPlan -> JSON (the `throwkit plan` output) and the trajectory samples/CSV/SVG plot.
+// Field-by-field description, units and precision: docs/output-format.md; JSON Schema:
+// schema/plan.schema.json.
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "throwkit/plan.hpp"
 
 namespace throwkit {
 
 struct RobotModel;
+struct Setup;
 class FlightModel;
 
-/// Trajectory sampled every dt (including the braking tail): keys dt, t, q, qd, qdd and, with
-/// `release_time` >= 0, release_index (first sample at or after release). For a mobile robot the
-/// base x, y columns are split into `base`.
+/// schema_version of the plan JSON, "MAJOR.MINOR". The major is bumped when a field is removed or
+/// renamed or changes its meaning or unit (a reader written for 1.x may break); the minor when a
+/// field is added (a 1.x reader keeps working). schema/plan.schema.json describes this version.
+inline constexpr const char* kPlanSchemaVersion = "1.0";
+
+/// Sampling step of the predicted flight in the plan JSON ("flight"), s.
+inline constexpr double kFlightSampleStep = 0.01;
+
+/// Names of the entries of a full joint vector: the robot's arm joints (URDF joint names), then
+/// "base_x", "base_y" for a mobile base.
+std::vector<std::string> joint_names(const RobotModel& robot);
+
+/// Trajectory sampled every dt (including the braking tail): keys dt, duration, target_time, t,
+/// q, qd, qdd (arm joints) and, with `release_time` >= 0, release_index (first sample at or after
+/// release). For a mobile robot the base x, y positions and velocities are split into `base` and
+/// `base_qd`. Times rounded to 1e-6 s, joint values to 1e-6 (rad, rad/s, rad/s^2, m, m/s).
 nlohmann::json trajectory_json(const Trajectory& traj, double dt, int arm_dofs,
                                double release_time = -1);
 
@@ -20,13 +37,18 @@ nlohmann::json trajectory_json(const Trajectory& traj, double dt, int arm_dofs,
 /// names of the status.hpp enums), with `part`, `joint` (0-based) and `time` (s) when set.
 nlohmann::json rejections_json(const std::vector<RejectionCount>& rejections);
 
-/// The plan JSON: status (to_string of PlanStatus), feasible, reason, rejections,
-/// release {time, q, qd, position, velocity, window}, predicted_landing, gripper_command_time,
-/// candidates, timing_ms, trajectory, ...
-nlohmann::json plan_json(const ThrowPlan& plan, const RobotModel& robot);
+/// The plan JSON (schema_version kPlanSchemaVersion): status (to_string of PlanStatus), feasible,
+/// reason, rejections, joint_names, target, timing_ms, ...; for a feasible plan also release
+/// {time, q, qd, position, velocity, window, ...}, predicted_landing, command, trajectory, the
+/// predicted flight of the object from release to the landing (`flight`, flown with
+/// setup.flight every kFlightSampleStep) and the tool path (`tool_path`, at the trajectory's
+/// samples). Numbers are rounded (docs/output-format.md lists each field's precision).
+nlohmann::json plan_json(const ThrowPlan& plan, const Setup& setup);
 
-/// Writes t, q1..qn, qd1..qdn as CSV (throws throwkit::Error if the file cannot be written).
-void write_trajectory_csv(const ThrowPlan& plan, const std::string& file);
+/// Writes the sampled trajectory (every plan.dt) as CSV with a header row: t, then one position
+/// column per joint named as joint_names(robot), then one velocity column per joint named
+/// "<joint>_qd". Throws throwkit::Error if the file cannot be written (written via tmp + rename).
+void write_trajectory_csv(const ThrowPlan& plan, const RobotModel& robot, const std::string& file);
 
 /// SVG figure: joint positions and velocities over time (release marked) and the object's flight
 /// in the throwing plane with the box.

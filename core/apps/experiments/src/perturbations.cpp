@@ -8,6 +8,7 @@
 
 #include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/planner.hpp"
 #include "throwkit/progress.hpp"
 #include "throwkit/registry.hpp"
@@ -168,7 +169,8 @@ PerturbationsResult run_perturbations_config(const std::string& file, const Pert
 
 nlohmann::json write_perturbations(const fs::path& out, const std::vector<PerturbationsResult>& results,
                                    const PerturbationsOptions& o, std::string* markdown) {
-  nlohmann::json j = {{"command", "throwkit bench perturbations"},
+  nlohmann::json j = {{"schema_version", kOutputSchemaVersion},
+                      {"command", "throwkit bench perturbations"},
                       {"targets_per_config", o.targets},
                       {"seed", o.seed},
                       {"configs", nlohmann::json::array()}};
@@ -181,7 +183,7 @@ nlohmann::json write_perturbations(const fs::path& out, const std::vector<Pertur
      << "| config | perturbation | thrown | in box | unstable | landing error mean ± std (cm) | max (cm) |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const auto& c : results) {
-    j["configs"].push_back(config_json(c, md));
+    j["configs"].push_back(rounded(config_json(c, md)));
     write_file(out / (c.stem + "_perturbations.svg"), svg(c));
   }
   write_file(out / "perturbations.json", j.dump(2) + "\n");

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "throwkit/error.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit_apps/table1.hpp"
 
 namespace throwkit::experiments {
@@ -240,7 +241,8 @@ std::string table1_map_svg(const Table1Row& r) {
 
 nlohmann::json write_table1(const fs::path& out, const std::vector<Table1Row>& rs, const Table1Options& o,
                             std::string* markdown) {
-  nlohmann::json all = {{"command", "throwkit bench table1"},
+  nlohmann::json all = {{"schema_version", kOutputSchemaVersion},
+                        {"command", "throwkit bench table1"},
                         {"throws_per_config", o.throws},
                         {"seed", o.seed},
                         {"perturbations", !o.nominal},
@@ -249,7 +251,7 @@ nlohmann::json write_table1(const fs::path& out, const std::vector<Table1Row>& r
                         {"configs", nlohmann::json::array()}};
   nlohmann::json summary = all;
   for (const auto& r : rs) {
-    nlohmann::json j = table1_json(r);
+    nlohmann::json j = rounded(table1_json(r));
     all["configs"].push_back(j);
     j.erase("per_throw");
     summary["configs"].push_back(j);
