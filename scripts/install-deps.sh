@@ -16,7 +16,7 @@ PKGS=(
   libcli11-dev nlohmann-json3-dev
   libtbb-dev
   coinor-libclp-dev glpk-utils libglpk-dev
-  python3
+  python3 python3-jsonschema
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

@@ -47,3 +47,16 @@ set_tests_properties(out_of_tree_plugin PROPERTIES TIMEOUT 600
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME architecture_rules
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_rules.py ${PROJECT_SOURCE_DIR})
+
+# Every JSON the CLI writes, validated against its schema in schema/ (tests/schema/check_outputs.py)
+# with Debian's python3-jsonschema: /usr/bin/python3 explicitly, not a python3 earlier on PATH.
+find_program(THROWKIT_SYSTEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(THROWKIT_SYSTEM_PYTHON3)
+  add_test(NAME json_schema
+    COMMAND ${THROWKIT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_outputs.py $<TARGET_FILE:throwkit>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/json_schema_test)
+  set_tests_properties(json_schema PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
+    ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
+else()
+  message(WARNING "/usr/bin/python3 not found: the json_schema test is not added (scripts/install-deps.sh)")
+endif()
