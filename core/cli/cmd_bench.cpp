@@ -9,8 +9,8 @@
 #include <map>
 
 #include "command.hpp"
-#include "throwkit/format.hpp"
 #include "throwkit/config.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/planner.hpp"
 #include "throwkit/progress.hpp"
 #include "throwkit_apps/experiment_range.hpp"
@@ -136,7 +136,9 @@ CommandRegistration reg_bench(80, [](CLI::App& app) {
     if (a->json) {
       print_json(j);
     } else {
-      auto f = [&](const char* key, int decimals) { return fmt_fixed(j[key].is_number() ? j[key].get<double>() : NAN, decimals); };
+      auto f = [&](const char* key, int decimals) {
+        return fmt_fixed(j[key].is_number() ? j[key].get<double>() : NAN, decimals);
+      };
       std::cout << "plan latency over " << targets.size() << " targets: median " << f("median_ms", 3) << " ms, p99 "
                 << f("p99_ms", 3) << " ms (exhaustive: median " << f("exhaustive_median_ms", 3) << " ms, x"
                 << f("speedup_vs_exhaustive", 1) << ")\nfeasible share " << f("feasible_share", 3)

@@ -8,11 +8,11 @@
 #include <iomanip>
 
 #include "command.hpp"
-#include "throwkit/format.hpp"
 #include "throwkit/brt.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/flight_model.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/object_model.hpp"
 #include "throwkit/plugin.hpp"
 #include "throwkit/registry.hpp"

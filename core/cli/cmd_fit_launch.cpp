@@ -16,8 +16,8 @@
 
 #include "throwkit/build_paths.hpp"
 #include "command.hpp"
-#include "throwkit/format.hpp"
 #include "throwkit/error.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/object_model.hpp"
 #include "throwkit_pneumatic/launch_model.hpp"
 #include "throwkit_pneumatic/throw_log.hpp"

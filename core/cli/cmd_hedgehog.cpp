@@ -13,10 +13,10 @@
 #include <sstream>
 
 #include "command.hpp"
-#include "throwkit/format.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/feasibility.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/registry.hpp"
 #include "throwkit/robot_model.hpp"
 #include "throwkit/yaml_reader.hpp"

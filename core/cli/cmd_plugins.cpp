@@ -1,9 +1,9 @@
 // `throwkit plugins [--json]`: every loaded plugin with its kind, library and capabilities.
 #include "command.hpp"
-#include "throwkit/format.hpp"
 #include "throwkit/end_effector.hpp"
 #include "throwkit/feasibility.hpp"
 #include "throwkit/flight_model.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/registry.hpp"
 #include "throwkit/simulator.hpp"
 #include "throwkit/trajectory.hpp"

@@ -6,8 +6,8 @@
 #include <memory>
 
 #include "command.hpp"
-#include "throwkit/format.hpp"
 #include "throwkit/error.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/robot_model.hpp"
 
 namespace throwkit::cli {
@@ -56,7 +56,7 @@ void run_fk(const FkOptions& o) {
     j["rotation"] = rot_json(tool.linear());
     j["flange"] = {{"position", vec_json(flange.translation())},
                    {"rotation", rot_json(flange.linear())}};
-    print_json(rounded(j));
+    print_json(rounded(j, 9));  // 1e-9 m / 1e-9: FK is compared against other kinematics
     return;
   }
   auto& os = std::cout;

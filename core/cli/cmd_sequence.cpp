@@ -5,8 +5,8 @@
 #include <fstream>
 
 #include "command.hpp"
-#include "throwkit/format.hpp"
 #include "throwkit/config.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/setup.hpp"
 #include "throwkit_apps/sequence.hpp"
 

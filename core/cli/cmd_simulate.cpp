@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "command.hpp"
-#include "throwkit/format.hpp"
 #include "throwkit/config.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/planner.hpp"
 #include "throwkit/setup.hpp"
 #include "throwkit_apps/sim_trials.hpp"

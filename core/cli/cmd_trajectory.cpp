@@ -7,9 +7,9 @@
 #include <cmath>
 
 #include "command.hpp"
-#include "throwkit/format.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/registry.hpp"
 #include "throwkit/setup.hpp"
 #include "throwkit/trajectory.hpp"

@@ -57,6 +57,14 @@ std::string fmt_fixed(double v, int decimals) {
   return buf;
 }
 
+std::string fmt_decimal(double v, int decimals) {
+  std::string s = fmt_fixed(v, decimals);
+  if (!std::isfinite(v) || s.find('.') == std::string::npos) return s;
+  s.erase(s.find_last_not_of('0') + 1);
+  if (s.back() == '.') s.pop_back();
+  return s == "-0" ? "0" : s;
+}
+
 std::string fmt_fixed(const Eigen::VectorXd& v, int decimals) {
   std::string s;
   for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt_fixed(v[i], decimals);

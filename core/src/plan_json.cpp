@@ -8,8 +8,8 @@
 #include "throwkit/flight_model.hpp"
 #include "throwkit/format.hpp"
 #include "throwkit/planner.hpp"
-#include "throwkit/setup.hpp"
 #include "throwkit/robot_model.hpp"
+#include "throwkit/setup.hpp"
 
 namespace throwkit {
 
@@ -202,13 +202,12 @@ void write_trajectory_csv(const ThrowPlan& plan, const RobotModel& robot, const 
   out << "\n";
   Eigen::VectorXd q(n), qd(n), qdd(n);
   const int steps = static_cast<int>(std::ceil(plan.trajectory.duration() / plan.dt - 1e-9));
-  out.precision(10);
   for (int k = 0; k <= steps; ++k) {
     const double t = std::min(k * plan.dt, plan.trajectory.duration());
     plan.trajectory.sample(t, q, qd, qdd);
-    out << round_to(t, kD);
-    for (int i = 0; i < n; ++i) out << "," << round_to(q[i], kD);
-    for (int i = 0; i < n; ++i) out << "," << round_to(qd[i], kD);
+    out << fmt_decimal(t, kD);
+    for (int i = 0; i < n; ++i) out << "," << fmt_decimal(q[i], kD);
+    for (int i = 0; i < n; ++i) out << "," << fmt_decimal(qd[i], kD);
     out << "\n";
   }
   out.close();

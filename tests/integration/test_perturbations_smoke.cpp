@@ -53,7 +53,7 @@ TEST(PerturbationsSmoke, RowsArePairedAndStatisticsAddUp) {
     ASSERT_EQ(static_cast<int>(errs.size()), feasible - r["unstable"].get<int>());
     double sum = 0, mx = 0;
     for (double e : errs) sum += e, mx = std::max(mx, e);
-    EXPECT_NEAR(r["landing_error_mean"].get<double>(), sum / errs.size(), 1e-12);
+    EXPECT_NEAR(r["landing_error_mean"].get<double>(), sum / errs.size(), 1e-6);  // JSON numbers: 6 decimals
     EXPECT_NEAR(r["landing_error_max"].get<double>(), mx, 1e-12);
   }
   // Without perturbations the plan's throw lands in the box in the simulator.

@@ -57,7 +57,7 @@ TEST(Table1Smoke, OutputsExistAndCountsAddUp) {
   double sum = 0;
   for (const auto& t : c["per_throw"]) {
     const double x = t["target"][0], y = t["target"][1], z = t["target"][2], d = t["distance"];
-    EXPECT_NEAR(std::hypot(x, y), d, 1e-9) << t.dump();
+    EXPECT_NEAR(std::hypot(x, y), d, 2e-6) << t.dump();
     EXPECT_GE(d, 0.6) << t.dump();
     EXPECT_LE(d, 1.3) << t.dump();
     EXPECT_GE(z, -0.3) << t.dump();
@@ -81,18 +81,18 @@ TEST(Table1Smoke, OutputsExistAndCountsAddUp) {
     ++landed;
     sum += t["landing_error"].get<double>();
     const double lx = t["landing_box_frame"][0], ly = t["landing_box_frame"][1];
-    EXPECT_NEAR(std::hypot(lx, ly), t["landing_error"].get<double>(), 1e-9) << t.dump();
+    EXPECT_NEAR(std::hypot(lx, ly), t["landing_error"].get<double>(), 2e-6) << t.dump();
     if (t["in_box"].get<bool>()) ++s2;
   }
   EXPECT_EQ(f2, feasible);
   EXPECT_EQ(s2, successes);
   EXPECT_EQ(u2, unstable);
   if (simulated > 0) {
-    EXPECT_NEAR(c["success_rate_simulated"].get<double>(), double(successes) / simulated, 1e-12);
+    EXPECT_NEAR(c["success_rate_simulated"].get<double>(), double(successes) / simulated, 1e-6);
   }
-  EXPECT_NEAR(c["success_rate_all_targets"].get<double>(), double(successes) / n, 1e-12);
+  EXPECT_NEAR(c["success_rate_all_targets"].get<double>(), double(successes) / n, 1e-6);
   if (landed > 0) {
-    EXPECT_NEAR(c["landing_error_m"]["mean"].get<double>(), sum / landed, 1e-12);
+    EXPECT_NEAR(c["landing_error_m"]["mean"].get<double>(), sum / landed, 1e-6);  // JSON numbers: 6 decimals
   }
 }
 

@@ -36,6 +36,9 @@ nlohmann::json rounded(const nlohmann::json& j, int decimals = kDecimalsSI);
 /// Fixed-point text with `decimals` places for people ("0.801", "-0.000" printed as "0.000"),
 /// "nan"/"inf" for non-finite values.
 std::string fmt_fixed(double v, int decimals = 3);
+/// Plain decimal text with at most `decimals` places, trailing zeros dropped, never an exponent:
+/// "0.000008", "1.5", "0", "-1.570797" (for CSV files people read); "nan"/"inf" for non-finite.
+std::string fmt_decimal(double v, int decimals = 6);
 /// The entries of v as fmt_fixed, separated by ", ".
 std::string fmt_fixed(const Eigen::VectorXd& v, int decimals = 3);
 
