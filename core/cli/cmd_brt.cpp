@@ -82,18 +82,18 @@ void run_build(const BrtOptions& o) {
     return;
   }
   auto& os = std::cout;
-  os << std::setprecision(4);
+  auto f3 = [](double v) { return fmt_fixed(v, 3); };
   os << "BRT for " << l.object.name << " with " << l.flight->alias() << " (" << l.config.file << ")\n";
   os << "  states:   " << b.size() << " from " << ls.count() << " landing samples, "
-     << b.params().horizon << " s backwards\n";
-  os << "  bounds:   r [" << lo.r << ", " << hi.r << "] m, z [" << lo.z << ", " << hi.z
-     << "] m, rdot [" << lo.rd << ", " << hi.rd << "] m/s, zdot [" << lo.zd << ", " << hi.zd
+     << f3(b.params().horizon) << " s backwards\n";
+  os << "  bounds:   r [" << f3(lo.r) << ", " << f3(hi.r) << "] m, z [" << f3(lo.z) << ", " << f3(hi.z)
+     << "] m, rdot [" << f3(lo.rd) << ", " << f3(hi.rd) << "] m/s, zdot [" << f3(lo.zd) << ", " << f3(hi.zd)
      << "] m/s\n";
-  os << "  landing:  |r_l| <= " << ls.half_opening << " m, speed [" << ls.speed_min << ", "
-     << ls.speed_max << "] m/s, descent up to " << ls.max_descent * 180 / 3.14159265358979323846
-     << " deg, entry depth " << ls.entry_depth << " m\n";
-  os << "  build:    " << b.build_seconds() << " s" << (l.from_cache ? " (loaded from cache in " : " (total ")
-     << l.seconds << " s)\n";
+  os << "  landing:  |r_l| <= " << f3(ls.half_opening) << " m, speed [" << f3(ls.speed_min) << ", "
+     << f3(ls.speed_max) << "] m/s, descent up to " << fmt_fixed(ls.max_descent * 180 / 3.14159265358979323846, 1)
+     << " deg, entry depth " << f3(ls.entry_depth) << " m\n";
+  os << "  build:    " << f3(b.build_seconds()) << " s" << (l.from_cache ? " (loaded from cache in " : " (total ")
+     << f3(l.seconds) << " s)\n";
   os << "  cache key " << b.key() << "\n";
 }
 

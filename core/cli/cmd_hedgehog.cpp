@@ -99,7 +99,7 @@ void run_build(const HhOptions& o) {
             << "  samples:  " << st.samples << " (" << st.in_range << " inside a height bin, "
             << st.singular << " dropped as near-singular)\n"
             << "  cells:    " << st.cells << " (" << st.filled << " filled)\n"
-            << "  build:    " << st.seconds << " s"
+            << "  build:    " << fmt_fixed(st.seconds, 2) << " s"
             << (st.from_cache ? " (loaded from cache in " + fmt_fixed(l.seconds, 3) + " s)" : "")
             << "\n";
 }

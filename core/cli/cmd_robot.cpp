@@ -2,7 +2,6 @@
 // Forward kinematics of a robot model: tool-frame position and rotation in the arm base frame,
 // plus the flange pose.
 #include <filesystem>
-#include <iomanip>
 #include <memory>
 
 #include "command.hpp"
@@ -60,13 +59,12 @@ void run_fk(const FkOptions& o) {
     return;
   }
   auto& os = std::cout;
-  os << std::fixed << std::setprecision(6);
   os << "robot " << model.name << ", tool frame '" << model.tool_link << "' in base frame '"
      << model.base_link << "'\n";
-  os << "position (m): " << tool.translation().transpose() << "\n";
+  os << "position (m): " << fmt_fixed(tool.translation(), 6) << "\n";
   os << "rotation:\n";
-  for (int r = 0; r < 3; ++r) os << "  " << tool.linear().row(r) << "\n";
-  os << "flange position (m): " << flange.translation().transpose() << "\n";
+  for (int r = 0; r < 3; ++r) os << "  " << fmt_fixed(tool.linear().row(r).transpose().eval(), 6) << "\n";
+  os << "flange position (m): " << fmt_fixed(flange.translation(), 6) << "\n";
 }
 
 CommandRegistration reg(20, [](CLI::App& app) {

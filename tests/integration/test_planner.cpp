@@ -125,8 +125,8 @@ TEST(Planner, EveryPlanAcrossTheExperimentRangeIsVerified) {
     // the tool path's object centre at the release sample is (within one JSON step) the release position
     const auto& oc = j["tool_path"]["object_centre"];
     ASSERT_EQ(oc.size(), j["trajectory"]["t"].size());
-    Eigen::Vector3d at(oc[ri][0].get<double>(), oc[ri][1].get<double>(), oc[ri][2].get<double>());
-    EXPECT_LT((at - p.release.position).norm(), p.release.velocity.norm() * p.dt + 1e-5);
+    Eigen::Vector3d oc_rel(oc[ri][0].get<double>(), oc[ri][1].get<double>(), oc[ri][2].get<double>());
+    EXPECT_LT((oc_rel - p.release.position).norm(), p.release.velocity.norm() * p.dt + 1e-5);
   }
   std::printf("feasible: %d of %zu targets\n", feasible, targets.size());
   EXPECT_GT(feasible, static_cast<int>(targets.size()) / 4) << "most of the experiment range should be throwable";

@@ -22,10 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string fmt(double v, int prec) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream o;
-  o << std::fixed << std::setprecision(prec) << v;
-  return o.str();
+  return std::isfinite(v) ? fmt_fixed(v, prec) : "n/a";  // no "-0.00" for rounding noise
 }
 
 void finish_stats(PerturbationStats& s) {

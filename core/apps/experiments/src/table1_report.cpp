@@ -31,10 +31,7 @@ double reference_max_cm(const std::string& object) {
 }
 
 std::string fmt(double v, int prec) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream o;
-  o << std::fixed << std::setprecision(prec) << v;
-  return o.str();
+  return std::isfinite(v) ? fmt_fixed(v, prec) : "n/a";  // no "-0.00" for rounding noise
 }
 
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
