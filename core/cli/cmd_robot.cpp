@@ -2,11 +2,11 @@
 // Forward kinematics of a robot model: tool-frame position and rotation in the arm base frame,
 // plus the flange pose.
 #include <filesystem>
-#include <iomanip>
 #include <memory>
 
 #include "command.hpp"
 #include "throwkit/error.hpp"
+#include "throwkit/format.hpp"
 #include "throwkit/robot_model.hpp"
 
 namespace throwkit::cli {
@@ -46,6 +46,7 @@ void run_fk(const FkOptions& o) {
 
   if (o.json) {
     nlohmann::json j;
+    j["schema_version"] = kOutputSchemaVersion;
     j["robot"] = model.name;
     j["base_link"] = model.base_link;
     j["tool_link"] = model.tool_link;
@@ -54,17 +55,16 @@ void run_fk(const FkOptions& o) {
     j["rotation"] = rot_json(tool.linear());
     j["flange"] = {{"position", vec_json(flange.translation())},
                    {"rotation", rot_json(flange.linear())}};
-    print_json(j);
+    print_json(rounded(j, 9));  // 1e-9 m / 1e-9: FK is compared against other kinematics
     return;
   }
   auto& os = std::cout;
-  os << std::fixed << std::setprecision(6);
   os << "robot " << model.name << ", tool frame '" << model.tool_link << "' in base frame '"
      << model.base_link << "'\n";
-  os << "position (m): " << tool.translation().transpose() << "\n";
+  os << "position (m): " << fmt_fixed(tool.translation(), 6) << "\n";
   os << "rotation:\n";
-  for (int r = 0; r < 3; ++r) os << "  " << tool.linear().row(r) << "\n";
-  os << "flange position (m): " << flange.translation().transpose() << "\n";
+  for (int r = 0; r < 3; ++r) os << "  " << fmt_fixed(tool.linear().row(r).transpose().eval(), 6) << "\n";
+  os << "flange position (m): " << fmt_fixed(flange.translation(), 6) << "\n";
 }
 
 CommandRegistration reg(20, [](CLI::App& app) {
