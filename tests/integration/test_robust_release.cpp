@@ -89,6 +89,26 @@ TEST(RobustRelease, CardboardBoxWithDragWindowCoversDelayWindow) {
   check_config("panda_box_robust.yaml", k, 12, 5);
 }
 
+// The targets where the release-velocity search's null-space basis came out NaN (JacobiSVD's
+// full V of a Jacobian whose last column is ~1e-17: the Panda's last joint does not move the
+// object centre) and the jerk-limited generator threw "target position of DoF 0 is nan". Each
+// query must end with a status; these two have verified delay-robust plans (checked as above).
+TEST(RobustRelease, CardboardBoxTargetsWhereTheNullSpaceBasisWasNaN) {
+  Config cfg = load_config(kSrc + "/configs/panda_box_robust.yaml");
+  auto setup = make_setup(cfg, SetupOptions{.progress = false});
+  Planner planner(setup, load_planner_options(cfg));
+  for (const Eigen::Vector3d target : {Eigen::Vector3d(0.75, -0.3, -0.2), Eigen::Vector3d(0.9, 0, -0.1)}) {
+    SCOPED_TRACE("target " + std::to_string(target.x()) + "," + std::to_string(target.y()) + "," +
+                 std::to_string(target.z()));
+    ThrowPlan p;
+    ASSERT_NO_THROW(p = planner.plan(planner.make_query(target)));
+    ASSERT_EQ(p.status, PlanStatus::ok) << p.reason;
+    EXPECT_LE(p.release.window_begin, p.release.required_begin + 1e-9);
+    EXPECT_GE(p.release.window_end, p.release.required_end - 1e-9);
+    EXPECT_FALSE(verify(p.trajectory, setup->robot, VerifyOptions{.payload_mass = setup->object.mass}).has_value());
+  }
+}
+
 TEST(RobustRelease, NonRobustPlanReportsItsNarrowWindow) {
   Config cfg = load_config(kSrc + "/configs/panda_ball.yaml");
   auto setup = make_setup(cfg, SetupOptions{.progress = false});

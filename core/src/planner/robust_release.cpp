@@ -10,7 +10,7 @@
 //   window_limits          the window's joint positions and velocities within the limits
 //   approach_and_brake     the generator's approach to the window start and braking after its end
 #include <Eigen/QR>
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -292,8 +292,12 @@ Motion best_release_motion(const Arc& arc, const WindowAccel& accel) {
   const int na = arc.na;
   const Eigen::VectorXd vscale = arc.lim.qd_max.head(na);
   const Eigen::MatrixXd Jv = arc.Jp * vscale.asDiagonal();
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jv, Eigen::ComputeFullV);
-  const Eigen::MatrixXd null_basis = svd.matrixV().rightCols(na - 3);  // scaled coordinates
+  // Orthonormal null-space basis (scaled coordinates): the eigenvectors of Jv^T Jv with the
+  // na - 3 smallest eigenvalues (ascending order). Not JacobiSVD's full V of the wide Jv: with a
+  // joint that does not move the object centre (a column of ~1e-17, the Panda's last joint when
+  // the centre is on its axis) it returned NaN (panda_box_robust's default target).
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Jv.transpose() * Jv);
+  const Eigen::MatrixXd null_basis = eig.eigenvectors().leftCols(na - 3);
   const Eigen::VectorXd u_min = Jv.completeOrthogonalDecomposition().solve(arc.v_rel);
   const Eigen::VectorXd u_cand = arc.c.qd.head(na).cwiseQuotient(vscale);
   Motion best = evaluate(arc, accel, arc.c.qd.head(na), true);
@@ -416,6 +420,9 @@ BuiltMotion gravity_following(const Setup& setup, RobotWorkspace& ws, const Kine
   const WindowAccel accel(arc, iso_landing_direction(arc, box_z));
   const Motion mo = best_release_motion(arc, accel);
   const JointState sa = window_state(arc, mo, -arc.w1), sb = window_state(arc, mo, arc.w2);
+  if (!mo.qd.allFinite() || !mo.qdd.allFinite())  // numerical breakdown: a rejection, never a throw
+    return fail_window(TrajectoryStatus::no_profile, Quantity::velocity, -1,
+                       "window: the release motion search gave a non-finite joint velocity or acceleration");
   if (auto failed = window_limits(arc, mo, sa, sb)) return std::move(*failed);
   BuiltMotion out;
   TrajectoryResult run_in = approach(arc, start, sa);
