@@ -92,7 +92,7 @@ void plan_batch(const PlanArgs& a, const Config& cfg) {
   nlohmann::json all = nlohmann::json::array();
   for (const Eigen::Vector3d& t : targets) {
     ThrowPlan plan = planner.plan(planner.make_query(t, start));
-    ++counts[to_string(plan.status)];
+    ++counts[std::string(to_string(plan.status))];
     ms.push_back(plan.timing.total);
     nlohmann::json j = plan_json(plan, setup->robot);
     if (a.out.empty()) std::cout << j.dump() << '\n' << std::flush;

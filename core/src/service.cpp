@@ -160,13 +160,19 @@ json Service::handle_line(std::string_view line) {
                                 "request nested deeper than " + std::to_string(opt_.max_depth) +
                                     " levels; requests are flat objects with number arrays");
     } else {
-      json request = json::parse(line.begin(), line.end(), nullptr, /*allow_exceptions=*/false);
-      if (request.is_discarded())
+      json request;
+      bool parsed = true;
+      try {
+        request = json::parse(line.begin(), line.end());
+      } catch (const json::exception& e) {  // parse_error, or out_of_range for a number overflow
+        parsed = false;
         response = error_response(nullptr, "parse_error",
-                                  "not valid JSON (one object per line, e.g. {\"op\": \"plan\", \"id\": 1, "
-                                  "\"target\": [0.9, 0.3, -0.2]}; JSON has no NaN or Infinity)");
-      else
-        response = handle(request);
+                                  std::string("not valid JSON: ") + e.what() +
+                                      " (send one object per line, e.g. {\"op\": \"plan\", \"id\": 1, "
+                                      "\"target\": [0.9, 0.3, -0.2]}; JSON has no NaN or Infinity, and numbers "
+                                      "must fit a double)");
+      }
+      if (parsed) response = handle(request);
     }
   } catch (const std::exception& e) {
     response = error_response(nullptr, "internal", std::string("unexpected failure: ") + e.what());
@@ -255,7 +261,7 @@ json Service::do_plan(const json& request, bool replan) {
       from_plan = &find_plan(from.at("plan"));
       if (!from_plan->plan.feasible)
         fail("plan_infeasible", "from.plan: plan " + from.at("plan").dump() + " has no throw (status " +
-                                    to_string(from_plan->plan.status) + "), so no trajectory to replan from; "
+                                    std::string(to_string(from_plan->plan.status)) + "), so no trajectory to replan from; "
                                     "replan from a state instead: \"from\": {\"q\": [...], \"qd\": [...]}");
       from_t = f.number("t");
       const double dur = from_plan->plan.trajectory.duration();
@@ -281,7 +287,7 @@ json Service::do_plan(const json& request, bool replan) {
   json pj = plan_json(plan, robot);
   if (!with_samples)
     for (const char* k : {"trajectory", "tool_path", "flight"}) pj.erase(k);
-  json out = {{"status", to_string(plan.status)}, {"feasible", plan.feasible}, {"plan", std::move(pj)}};
+  json out = {{"status", std::string(to_string(plan.status))}, {"feasible", plan.feasible}, {"plan", std::move(pj)}};
   if (replan) {
     out["start_state"] = {{"q", vec(query.current.q)}, {"qd", vec(query.current.qd)}, {"qdd", vec(query.current.qdd)}};
     if (from_plan) out["from"] = {{"plan", request.at("from").at("plan")}, {"t", from_t}};
@@ -295,10 +301,7 @@ json Service::do_simulate(const json& request) {
   const Stored& stored = find_plan(r.at("plan"));
   if (!stored.plan.feasible)
     fail("plan_infeasible", "plan: plan " + request.at("plan").dump() + " has no throw (status " +
-                                to_string(stored.plan.status) + "); only feasible plans can be simulated");
-  if (!opt_.simulator)
-    fail("no_simulator", "this server has no simulator (add plugins.simulator to the config, e.g. {alias: sim/mujoco})" +
-                             (opt_.no_simulator_reason.empty() ? std::string() : ": " + opt_.no_simulator_reason));
+                                std::string(to_string(stored.plan.status)) + "); only feasible plans can be simulated");
   SimPerturbation p;
   if (r.has("perturbation")) {
     Fields f(r.at("perturbation"), "perturbation", {"release_delay", "box_offset", "mass_scale", "drag_scale"});
@@ -311,9 +314,12 @@ json Service::do_simulate(const json& request) {
     if (f.has("drag_scale")) p.drag_scale = f.number("drag_scale");
     if (!(p.mass_scale > 0) || !(p.drag_scale >= 0))
       fail("invalid_request", "perturbation: mass_scale must be > 0 and drag_scale >= 0");
-    if (!opt_.simulator->capabilities().perturbations)
-      fail("invalid_request", "perturbation: simulator '" + opt_.simulator->alias() + "' does not apply perturbations");
   }
+  if (!opt_.simulator)
+    fail("no_simulator", "this server has no simulator (add plugins.simulator to the config, e.g. {alias: sim/mujoco})" +
+                             (opt_.no_simulator_reason.empty() ? std::string() : ": " + opt_.no_simulator_reason));
+  if (r.has("perturbation") && !opt_.simulator->capabilities().perturbations)
+    fail("invalid_request", "perturbation: simulator '" + opt_.simulator->alias() + "' does not apply perturbations");
   SimOutcome o;
   try {
     o = opt_.simulator->simulate(stored.plan, p);

@@ -138,8 +138,9 @@ TEST(ServeCli, AThousandRequestsAMalformedLineAndShutdown) {
     const json single = plan_cli(targets[static_cast<std::size_t>(i)]);
     EXPECT_EQ(served.at("status"), single.at("status")) << "target " << i;
     EXPECT_EQ(served.at("candidates"), single.at("candidates")) << "target " << i;
-    if (single.at("feasible").get<bool>())
+    if (single.at("feasible").get<bool>()) {
       EXPECT_NEAR(served.at("release").at("time").get<double>(), single.at("release").at("time").get<double>(), 1e-12);
+    }
   }
 
   // A sample of the real responses (errors, infos, plans with and without trajectory) against the
@@ -174,8 +175,11 @@ TEST(ServeCli, EndOfInputEndsTheServerAndStdoutHasOnlyResponses) {
   const json sim = json::parse(lines[1]);
   EXPECT_EQ(sim.at("id"), "s");
   // panda_ball names no simulator: the first simulator plugin is used when one is built, else an error
-  if (!sim.at("ok").get<bool>()) EXPECT_EQ(sim.at("error").at("code"), "no_simulator") << lines[1];
-  else EXPECT_TRUE(sim.at("outcome").contains("in_box")) << lines[1];
+  if (!sim.at("ok").get<bool>()) {
+    EXPECT_EQ(sim.at("error").at("code"), "no_simulator") << lines[1];
+  } else {
+    EXPECT_TRUE(sim.at("outcome").at("in_box").get<bool>()) << lines[1];  // the nominal, verified throw
+  }
   EXPECT_NE(slurp(dir / "err.txt").find("ready"), std::string::npos);
   // a config that does not load: exit 1, nothing on stdout
   std::ofstream(dir / "empty.jsonl") << "";
@@ -204,8 +208,9 @@ TEST(PlanTargetsCli, BatchAgreesWithSinglePlans) {
     const json single = plan_cli(targets[i]);
     EXPECT_EQ(plans[i].at("status"), single.at("status"));
     EXPECT_EQ(plans[i].at("target"), single.at("target"));
-    if (single.at("feasible").get<bool>())
+    if (single.at("feasible").get<bool>()) {
       EXPECT_NEAR(plans[i].at("release").at("time").get<double>(), single.at("release").at("time").get<double>(), 1e-12);
+    }
   }
   EXPECT_FALSE(plans[4].at("feasible").get<bool>());
   const std::string err = slurp(dir / "err.txt");

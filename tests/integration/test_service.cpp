@@ -6,12 +6,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 
 #include "throwkit/config.hpp"
 #include "throwkit/planner.hpp"
+#include "throwkit/registry.hpp"
 #include "throwkit/service.hpp"
+#include "throwkit/yaml_reader.hpp"
 
 using namespace throwkit;
 using nlohmann::json;
@@ -52,7 +55,7 @@ TEST(Service, PlanRequestMatchesAPlannerOfItsOwn) {
   Planner own(ball().setup, load_planner_options(ball().config));
   ThrowPlan p = own.plan(own.make_query(target));
   ASSERT_TRUE(p.feasible) << p.reason;  // the config's default target is feasible
-  EXPECT_EQ(r.at("status"), to_string(p.status));
+  EXPECT_EQ(r.at("status"), std::string(to_string(p.status)));
   EXPECT_EQ(r.at("feasible"), p.feasible);
   EXPECT_DOUBLE_EQ(r.at("plan").at("release").at("time").get<double>(), p.release.time);
   EXPECT_EQ(r.at("plan").at("candidates").get<int>(), p.candidates);
@@ -76,7 +79,7 @@ TEST(Service, PlanFromAGivenStateStartsThere) {
                          {"qd", {0, 0.2, 0, 0, 0, 0, 0}}}}};
   json r = s.handle_line(req.dump());
   ASSERT_TRUE(r.at("ok").get<bool>()) << r.dump();
-  EXPECT_EQ(r.at("status"), to_string(p.status));
+  EXPECT_EQ(r.at("status"), std::string(to_string(p.status)));
   if (p.feasible) {
     EXPECT_DOUBLE_EQ(r.at("plan").at("release").at("time").get<double>(), p.release.time);
     EXPECT_NEAR(r.at("plan").at("trajectory").at("qd")[0][1].get<double>(), 0.2, 1e-12);
@@ -117,10 +120,15 @@ TEST(Service, UnknownKeysAndOpsAreRefusedByName) {
 
 TEST(Service, NonFiniteAndWrongSizesAreRefused) {
   Service s = make_service();
-  // 1e400 overflows a double: the parser gives infinity, which the service refuses by name.
+  // 1e400 overflows a double: the JSON parser refuses it, and says why.
   json r = s.handle_line(R"({"op": "plan", "id": 1, "target": [1e400, 0.3, -0.2]})");
-  EXPECT_TRUE(code(r) == "invalid_request" || code(r) == "parse_error") << r.dump();
-  if (code(r) == "invalid_request") EXPECT_NE(message(r).find("target[0]"), std::string::npos) << message(r);
+  EXPECT_EQ(code(r), "parse_error") << r.dump();
+  EXPECT_NE(message(r).find("1e400"), std::string::npos) << message(r);
+  // A non-finite value that reaches the service (a json built in code, e.g. by the Python door).
+  json inf = {{"op", "plan"}, {"id", 1}, {"target", {0.9, std::numeric_limits<double>::infinity(), -0.2}}};
+  r = s.handle(inf);
+  EXPECT_EQ(code(r), "invalid_request") << r.dump();
+  EXPECT_NE(message(r).find("target[1]"), std::string::npos) << message(r);
   r = s.handle_line(R"({"op": "plan", "id": 1, "target": [0.9, 0.3]})");
   EXPECT_EQ(code(r), "invalid_request");
   EXPECT_NE(message(r).find("target: expected an array of 3 numbers"), std::string::npos) << message(r);
@@ -176,7 +184,7 @@ TEST(Service, ReplanFromARememberedPlanStartsAtItsStateAtT) {
   ThrowQuery q = own.make_query(Eigen::Vector3d(0.95, 0.35, -0.2));
   q.current = at_t;
   ThrowPlan re = own.plan(q);
-  EXPECT_EQ(r.at("status"), to_string(re.status));
+  EXPECT_EQ(r.at("status"), std::string(to_string(re.status)));
   if (re.feasible) {
     EXPECT_DOUBLE_EQ(r.at("plan").at("release").at("time").get<double>(), re.release.time);
     // its trajectory starts at that state
@@ -236,6 +244,38 @@ TEST(Service, SimulateWithoutASimulatorSaysSo) {
   EXPECT_EQ(code(r), "no_simulator");
   EXPECT_NE(message(r).find("no simulator plugin loaded"), std::string::npos) << message(r);
   EXPECT_EQ(code(s.handle_line(R"({"op": "simulate", "id": 2, "plan": 1, "perturbation": {"mass": 2}})")), "invalid_request");
+}
+
+TEST(Service, SimulateRunsTheRememberedPlanWithItsPerturbation) {
+  std::shared_ptr<Simulator> sim;
+  try {
+    sim = PluginRegistry::instance().create_first<Simulator>();
+  } catch (const Error& e) {
+    GTEST_SKIP() << "no simulator plugin built: " << e.what();
+  }
+  sim->configure(ball().setup->ctx, YamlReader(YAML::Node(), ball().config.file, "plugins.simulator.params"));
+  ServiceOptions o;
+  o.simulator = sim;
+  Service s = make_service(o);
+  json p = s.handle_line(R"({"op": "plan", "id": 1, "target": [0.9, 0.3, -0.2], "samples": false})");
+  ASSERT_TRUE(p.at("feasible").get<bool>()) << p.dump();
+  json r = s.handle_line(R"({"op": "simulate", "id": 2, "plan": 1})");
+  ASSERT_TRUE(r.at("ok").get<bool>()) << r.dump();
+  EXPECT_EQ(r.at("simulator"), sim->alias());
+  // A verified plan, simulated nominally, lands near where the planner predicted (in the box).
+  EXPECT_TRUE(r.at("outcome").at("in_box").get<bool>()) << r.dump();
+  const json& landing = r.at("outcome").at("landing");
+  const json& predicted = p.at("plan").at("predicted_landing");
+  EXPECT_NEAR(landing[0].get<double>(), predicted[0].get<double>(), 0.05);
+  EXPECT_NEAR(landing[1].get<double>(), predicted[1].get<double>(), 0.05);
+  if (sim->capabilities().perturbations) {
+    // the true box 1 m away from the planned one: the object misses it
+    json miss = s.handle_line(R"({"op": "simulate", "id": 3, "plan": 1, "perturbation": {"box_offset": [1.0, 0, 0]}})");
+    ASSERT_TRUE(miss.at("ok").get<bool>()) << miss.dump();
+    EXPECT_FALSE(miss.at("outcome").at("in_box").get<bool>()) << miss.dump();
+  }
+  EXPECT_EQ(code(s.handle_line(R"({"op": "simulate", "id": 4, "plan": 1, "perturbation": {"mass_scale": 0}})")),
+            "invalid_request");
 }
 
 TEST(Service, InfoDescribesTheSetup) {

@@ -1,7 +1,8 @@
 // Seeded mutation fuzzing of the service's request handling: valid requests mutated by byte flips,
 // truncation, insertions, huge numbers, deep nesting and type swaps. Every response must be one
 // JSON object that serialises to one line, carries an "id" and either ok: true or an error object
-// with a code and a message; handle_line never throws. A failure prints the mutated input.
+// with a code and a message (never the code "internal", which marks an unanticipated failure);
+// handle_line never throws. A failure prints the mutated input.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -83,6 +84,7 @@ std::string shape_problem(const json& r) {
     if (!e.contains("code") || !e.at("code").is_string() || !e.contains("message") || !e.at("message").is_string())
       return "error object without code/message strings";
     if (e.at("message").get<std::string>().empty()) return "empty error message";
+    if (e.at("code") == "internal") return "internal error (a request the service did not anticipate)";
   }
   const std::string line = response_line(r);
   if (line.find('\n') != std::string::npos) return "response spans several lines";
@@ -100,7 +102,9 @@ TEST(ServiceFuzz, EveryMutatedRequestGetsOneWellFormedResponse) {
   for (const std::string& seed : kSeeds) {
     json r = s.handle_line(seed);
     ASSERT_EQ(shape_problem(r), "") << seed;
-    if (seed.find("simulate") == std::string::npos) EXPECT_TRUE(r.at("ok").get<bool>()) << seed << " -> " << r.dump();
+    if (seed.find("simulate") == std::string::npos) {
+      EXPECT_TRUE(r.at("ok").get<bool>()) << seed << " -> " << r.dump();
+    }
   }
   std::mt19937 rng(20261220);
   const int n = 3000;
