@@ -37,6 +37,28 @@ def plan_stub(serve_schema):
     return {"type": "object", "properties": {n: {} for n in sorted(names)}}
 
 
+def explain(doc, serve, resolver):
+    """The most relevant error, found in the branch of the oneOf that the response's op selects."""
+    branch = None
+    if isinstance(doc, dict):
+        branch = "error_response" if doc.get("ok") is False else f"{doc.get('op')}_response"
+    if branch not in serve["$defs"]:
+        return "not a response object of any known op"
+    sub = jsonschema.Draft202012Validator({"$ref": serve["$id"] + "#/$defs/" + branch}, resolver=resolver)
+    best = jsonschema.exceptions.best_match(sub.iter_errors(doc))
+    if best.validator == "anyOf" and list(best.absolute_path) == ["plan"]:
+        # full or lean plan: explain against the one its sampled arrays select
+        lean = "trajectory" not in doc["plan"]
+        ref = serve["$id"] + "#/$defs/lean_plan" if lean else serve["$id"].rsplit("/", 1)[0] + "/plan.schema.json"
+        plan_validator = jsonschema.Draft202012Validator({"$ref": ref}, resolver=resolver)
+        inner = jsonschema.exceptions.best_match(plan_validator.iter_errors(doc["plan"]))
+        if inner is not None:
+            best = inner
+            best.path.appendleft("plan")
+    path = "/".join(str(p) for p in best.absolute_path)
+    return f"{branch}: {best.message[:300]} (at /{path})"
+
+
 def main(argv):
     if len(argv) < 3:
         print(__doc__, file=sys.stderr)
@@ -73,13 +95,10 @@ def main(argv):
                 print(f"{name}:{n}: not JSON: {e}")
                 bad += 1
                 continue
-            errors = sorted(validator.iter_errors(doc), key=lambda e: list(e.absolute_path))
-            if errors:
+            if not validator.is_valid(doc):
                 bad += 1
                 if bad <= 5:
-                    best = jsonschema.exceptions.best_match(errors)
-                    path = "/".join(str(p) for p in best.absolute_path)
-                    print(f"{name}:{n}: {best.message} (at /{path}); line starts {line[:160]}")
+                    print(f"{name}:{n}: {explain(doc, serve, resolver)}; line starts {line[:160]}")
     print(f"validate_serve: {checked} responses, {bad} invalid")
     return 1 if bad else 0
 
