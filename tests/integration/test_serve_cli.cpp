@@ -11,6 +11,13 @@
 
 #include "cli_util.hpp"
 
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -185,6 +192,75 @@ TEST(ServeCli, EndOfInputEndsTheServerAndStdoutHasOnlyResponses) {
   std::ofstream(dir / "empty.jsonl") << "";
   EXPECT_EQ(run_redirected("serve --config /nonexistent.yaml", dir / "empty.jsonl", dir / "out2.jsonl", dir / "err2.txt"), 1);
   EXPECT_TRUE(slurp(dir / "out2.jsonl").empty());
+}
+
+// One client connection to a Unix-domain socket: sends lines, reads one response line per request.
+class SocketClient {
+ public:
+  explicit SocketClient(const std::string& path) {
+    fd_ = ::socket(AF_UNIX, SOCK_STREAM, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", path.c_str());
+    ok_ = fd_ >= 0 && ::connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+  }
+  ~SocketClient() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  bool ok() const { return ok_; }
+  json ask(const std::string& line) {
+    const std::string text = line + "\n";
+    if (::send(fd_, text.data(), text.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(text.size())) return nullptr;
+    std::string reply;
+    char c;
+    while (::read(fd_, &c, 1) == 1 && c != '\n') reply.push_back(c);
+    return json::parse(reply, nullptr, false);
+  }
+
+ private:
+  int fd_ = -1;
+  bool ok_ = false;
+};
+
+TEST(ServeCli, UnixSocketServesClientsOneAfterTheOther) {
+  const fs::path dir = work_dir("socket");
+  const fs::path sock = dir / "throwkit.sock";
+  const std::string cmd = "(" + kCli + " serve --config " + kConfig + " --socket '" + sock.string() + "' < /dev/null > '" +
+                          (dir / "out.txt").string() + "' 2> '" + (dir / "err.txt").string() + "'; echo $? > '" +
+                          (dir / "rc.txt").string() + "') &";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  for (int i = 0; i < 1200 && !fs::exists(sock) && !fs::exists(dir / "rc.txt"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(fs::exists(sock)) << slurp(dir / "err.txt");
+  {
+    SocketClient c(sock.string());
+    ASSERT_TRUE(c.ok());
+    json r = c.ask(R"({"op": "plan", "id": 1, "target": [0.9, 0.3, -0.2], "samples": false})");
+    ASSERT_TRUE(r.is_object());
+    EXPECT_EQ(r.at("id"), 1);
+    EXPECT_TRUE(r.at("feasible").get<bool>()) << r.dump();
+    EXPECT_EQ(c.ask("{broken").at("error").at("code"), "parse_error");
+    EXPECT_EQ(c.ask(R"({"op": "info", "id": 2})").at("id"), 2);
+  }
+  {
+    // a second client, after the first closed: the remembered plan is still there
+    SocketClient c(sock.string());
+    ASSERT_TRUE(c.ok());
+    json r = c.ask(R"({"op": "replan", "id": 3, "from": {"plan": 1, "t": 0.1}, "samples": false})");
+    EXPECT_TRUE(r.at("ok").get<bool>()) << r.dump();
+    EXPECT_EQ(c.ask(R"({"op": "shutdown", "id": 4})").at("op"), "shutdown");
+  }
+  for (int i = 0; i < 300 && !fs::exists(dir / "rc.txt"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(slurp(dir / "rc.txt"), "0\n");
+  EXPECT_FALSE(fs::exists(sock)) << "the socket file is removed at shutdown";
+  EXPECT_TRUE(slurp(dir / "out.txt").empty());
+  // an existing path is refused, not removed
+  std::ofstream(dir / "taken") << "x";
+  int code = 0;
+  std::string msg = run(kCli + " serve --config " + kConfig + " --socket " + (dir / "taken").string() + " < /dev/null", code);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(msg.find("exists"), std::string::npos) << msg;
+  EXPECT_TRUE(fs::exists(dir / "taken"));
 }
 
 TEST(PlanTargetsCli, BatchAgreesWithSinglePlans) {
