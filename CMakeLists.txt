@@ -65,11 +65,36 @@ install(EXPORT throwkitTargets NAMESPACE throwkit:: DESTINATION ${CMAKE_INSTALL_
 configure_package_config_file(cmake/throwkitConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/throwkitConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/throwkit
-  PATH_VARS THROWKIT_PLUGIN_INSTALL_DIR)
+  PATH_VARS THROWKIT_PLUGIN_INSTALL_DIR THROWKIT_DATA_INSTALL_DIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/throwkitConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/throwkitConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/throwkitConfigVersion.cmake
               cmake/ThrowkitPlugin.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/throwkit)
-install(DIRECTORY robots objects configs DESTINATION ${THROWKIT_DATA_INSTALL_DIR})
+# The data the shipped configs reference (paths relative to each config: ../robots, ../objects,
+# ../tools, ../data); libthrowkit finds this folder relative to itself (install_paths.hpp).
+install(DIRECTORY robots objects configs tools data DESTINATION ${THROWKIT_DATA_INSTALL_DIR})
+install(FILES LICENSE README.md CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# ---- Debian package: `cpack -G DEB` in the build folder, or scripts/build-deb.sh ----
+# Runtime dependencies are computed by dpkg-shlibdeps from the shipped binaries; what a plugin
+# author needs to build against the exported CMake package (the -dev packages its
+# find_dependency calls need, a compiler and CMake) is Recommended, so a user who only runs
+# `throwkit` does not pull in a toolchain (docs/install.md).
+set(CPACK_PACKAGE_NAME throwkit)
+set(CPACK_PACKAGE_VENDOR "throwkit")
+set(CPACK_PACKAGE_CONTACT "throwkit maintainers <throwkit@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Plans verified robot throws into a box (library, plugins, CLI)")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_GENERATOR DEB)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS_PRIVATE_DIRS
+  ${CMAKE_BINARY_DIR}/core ${CMAKE_BINARY_DIR}/core/apps/experiments ${CMAKE_BINARY_DIR}/core/apps/sequence)
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
+  "cmake (>= 3.25), g++, libeigen3-dev, libyaml-cpp-dev, liburdfdom-dev, libignition-plugin-dev, nlohmann-json3-dev")
+set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)  # fast; the package test builds it
+include(CPack)

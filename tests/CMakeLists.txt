@@ -33,10 +33,10 @@ foreach(src ${THROWKIT_UNIT_TESTS})
     PROPERTIES ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
 endforeach()
 
-# The out-of-tree plugin: install throwkit to a temporary prefix, build tests/out_of_tree against
-# it with find_package(throwkit), and run the conformance runner on the resulting library.
+# The out-of-tree plugin: install throwkit to a temporary prefix, build examples/flight_plugin on
+# its own against it with find_package(throwkit), and run the conformance runner on the library.
 add_test(NAME out_of_tree_plugin
-  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/flight_plugin
           -DWORK_DIR=${CMAKE_BINARY_DIR}/out_of_tree_test -P ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/run_test.cmake)
 set_tests_properties(out_of_tree_plugin PROPERTIES TIMEOUT 600
   ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
@@ -47,3 +47,15 @@ set_tests_properties(out_of_tree_plugin PROPERTIES TIMEOUT 600
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME architecture_rules
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_rules.py ${PROJECT_SOURCE_DIR})
+
+# The installed throwkit away from the build tree (tests/package/run_package_test.sh): the .deb
+# made by cpack and unpacked with dpkg-deb -x, and an install prefix moved after installing; from
+# each, the plugins, plans on the shipped configs, the examples/ programs and a program including
+# every installed header built against it and run.
+foreach(mode deb move)
+  set(name package_${mode})
+  add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.sh ${mode}
+                                ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 1800 LABELS package
+    ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
+endforeach()

@@ -114,7 +114,7 @@ const CommandRegistration reg(30, [](CLI::App& app) {
   auto opts = std::make_shared<BrtOptions>();
   CLI::App* build = get_or_add_subcommand(app, "build", "Build offline data (BRT, hedgehog)");
   CLI::App* b = build->add_subcommand("brt", "Build or load the Backward Reachable Tube of a config");
-  b->add_option("--config", opts->config, "config YAML")->required()->check(CLI::ExistingFile);
+  b->add_option("--config", opts->config, "config YAML; a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->required();
   b->add_flag("--json", opts->json, "print JSON (keys states, seconds, bounds, ...)");
   b->add_flag("--no-progress", opts->no_progress, "no progress bar");
   b->add_flag("--rebuild", opts->rebuild, "ignore the cache (build, do not read or write it)");
@@ -123,7 +123,7 @@ const CommandRegistration reg(30, [](CLI::App& app) {
   CLI::App* brt = app.add_subcommand("brt", "Inspect the Backward Reachable Tube");
   brt->require_subcommand(1);
   CLI::App* e = brt->add_subcommand("export", "Write the BRT states (header r,z,rdot,zdot)");
-  e->add_option("--config", opts->config, "config YAML")->required()->check(CLI::ExistingFile);
+  e->add_option("--config", opts->config, "config YAML; a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->required();
   e->add_option("--format", opts->format, "output format (csv)");
   e->add_option("--output,-o", opts->output, "output file (default: stdout)");
   e->add_flag("--no-progress", opts->no_progress, "no progress bar");

@@ -14,7 +14,7 @@
 #include <memory>
 #include <sstream>
 
-#include "throwkit/build_paths.hpp"
+#include "throwkit/install_paths.hpp"
 #include "command.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/object_model.hpp"
@@ -89,11 +89,7 @@ struct SynthOptions {
   SyntheticLogOptions s;
 };
 
-std::string repo_file(const std::string& rel) {
-  for (fs::path p : {fs::path(build_paths::kSourceDir) / rel, fs::path(build_paths::kDataInstallDir) / rel})
-    if (fs::exists(p)) return p.string();
-  throw Error("cannot find " + rel + " in the source or install tree; pass the file explicitly");
-}
+std::string repo_file(const std::string& rel) { return find_data_file(rel); }
 
 void run_synth(const SynthOptions& o) {
   const PneumaticTool tool = load_pneumatic_tool(o.tool.empty() ? repo_file("tools/unipi_pneumatic_tool.yaml") : o.tool);

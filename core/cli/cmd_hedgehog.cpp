@@ -237,7 +237,7 @@ CommandRegistration reg(40, [](CLI::App& app) {
   auto opts = std::make_shared<HhOptions>();
   CLI::App* build = get_or_add_subcommand(app, "build", "Build offline data (BRT, hedgehog)");
   CLI::App* b = build->add_subcommand("hedgehog", "Build or load the Velocity Hedgehog of a config");
-  b->add_option("--config", opts->config, "config YAML")->required();
+  b->add_option("--config", opts->config, "config YAML; a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->required();
   b->add_option("--samples", opts->samples, "joint configurations to sample (default: config, 1e6)");
   b->add_flag("--json", opts->json, "print JSON: samples, cells, filled, seconds");
   b->add_flag("--no-progress", opts->no_progress, "no progress bar");
@@ -248,7 +248,7 @@ CommandRegistration reg(40, [](CLI::App& app) {
   CLI::App* hh = app.add_subcommand("hedgehog", "Velocity Hedgehog tools");
   hh->require_subcommand(1);
   CLI::App* e = hh->add_subcommand("export", "Export the hedgehog cells (json or csv)");
-  e->add_option("--config", opts->config, "config YAML")->required();
+  e->add_option("--config", opts->config, "config YAML; a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->required();
   e->add_option("--format", opts->format, "json or csv");
   e->add_option("--output", opts->output, "file (default: stdout)");
   e->add_option("--samples", opts->samples, "joint configurations to sample (default: config)");
@@ -256,7 +256,7 @@ CommandRegistration reg(40, [](CLI::App& app) {
   e->add_flag("--no-cap", opts->no_cap, "without the Cartesian speed cap");
   e->callback([opts] { run_export(*opts); });
   CLI::App* p = hh->add_subcommand("plot", "SVG of the needles at one height (D4.5 Figure 4)");
-  p->add_option("--config", opts->config, "config YAML")->required();
+  p->add_option("--config", opts->config, "config YAML; a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->required();
   p->add_option("--z", opts->z, "height level (m), default 0.5");
   p->add_option("--output", opts->output, "SVG file")->required();
   p->add_option("--samples", opts->samples, "joint configurations to sample (default: config)");

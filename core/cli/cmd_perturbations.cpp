@@ -26,7 +26,7 @@ CommandRegistration reg_perturbations(82, [](CLI::App& app) {
   auto a = std::make_shared<AblationArgs>();
   auto* cmd = bench->add_subcommand(
       "perturbations", "Cost of each Table 1 perturbation alone (same targets and draws as bench table1)");
-  cmd->add_option("--configs", a->configs, "Finger-release config YAMLs")->capture_default_str();
+  cmd->add_option("--configs", a->configs, "Finger-release config YAMLs; a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->capture_default_str();
   cmd->add_option("--targets", a->run.targets, "Seeded targets per config")->capture_default_str()->check(
       CLI::Range(1, 100000));
   cmd->add_option("--seed", a->run.seed, "Seed (the same as bench table1's gives the same targets)")

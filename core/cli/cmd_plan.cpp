@@ -18,7 +18,7 @@ struct PlanArgs {
 CommandRegistration reg_plan(40, [](CLI::App& app) {
   auto a = std::make_shared<PlanArgs>();
   auto* cmd = app.add_subcommand("plan", "Plan a verified throw into the target box");
-  cmd->add_option("--config", a->config, "Config YAML")->capture_default_str();
+  cmd->add_option("--config", a->config, "Config YAML; a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->capture_default_str();
   cmd->add_option("--target", a->target, "Centre of the box opening x,y,z in the robot base frame (m); default: the config's target_box.default_target");
   cmd->add_option("--state", a->state, "Current joint positions q1,...,qn (rad); default: config start_q or the limits' midpoint");
   cmd->add_flag("--json", a->json, "Print the plan as JSON");

@@ -21,7 +21,7 @@ struct SequenceArgs {
 CommandRegistration reg_sequence(45, [](CLI::App& app) {
   auto a = std::make_shared<SequenceArgs>();
   auto* cmd = app.add_subcommand("sequence", "Plan a timed pick-and-throw sequence with the pneumatic tool");
-  cmd->add_option("--config", a->config, "Config YAML with effector/pneumatic")->capture_default_str();
+  cmd->add_option("--config", a->config, "Config YAML with effector/pneumatic; a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->capture_default_str();
   cmd->add_option("--poses", a->poses, "Poses YAML (tool, object, throw target)")->capture_default_str();
   cmd->add_flag("--json", a->json, "Print the sequence as JSON");
   cmd->add_option("--out", a->out, "Write the sequence JSON to this file");

@@ -28,7 +28,7 @@ CommandRegistration reg_table1(81, [](CLI::App& app) {
   auto a = std::make_shared<Table1Args>();
   auto* cmd = bench->add_subcommand(
       "table1", "D4.5 Table 1 in the simulator: seeded targets, plan, one perturbed simulated throw each");
-  cmd->add_option("--configs", a->configs, "Config YAMLs (one row each)")->capture_default_str();
+  cmd->add_option("--configs", a->configs, "Config YAMLs (one row each); a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->capture_default_str();
   cmd->add_option("--throws", a->run.throws, "Seeded targets per config")->capture_default_str()->check(
       CLI::Range(1, 1000000));
   cmd->add_option("--seed", a->run.seed, "Seed of targets and perturbations")->capture_default_str();

@@ -93,7 +93,7 @@ void run(const TrajOptions& o) {
 const CommandRegistration reg(40, [](CLI::App& app) {
   auto o = std::make_shared<TrajOptions>();
   auto* c = app.add_subcommand("trajectory", "plan a jerk-limited (or --generator) trajectory and print it");
-  c->add_option("--config", o->config, "config YAML")->required();
+  c->add_option("--config", o->config, "config YAML; a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->required();
   c->add_option("--from", o->from, "start joint positions (rad[, m]), at rest")->required();
   c->add_option("--to", o->to, "target joint positions")->required();
   c->add_option("--to-velocity", o->to_velocity, "target joint velocities (default 0)");

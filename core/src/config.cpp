@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "throwkit/cache.hpp"
+#include "throwkit/install_paths.hpp"
 #include "throwkit/yaml_reader.hpp"
 
 namespace throwkit {
@@ -30,10 +31,35 @@ PluginSpec read_spec(const YamlReader& plugins, const std::string& key, const YA
     plugins.fail(where_key, "alias '" + s.alias + "' must look like kind/name, e.g. flight/gravity");
   return s;
 }
+
+
+std::vector<std::string> read_plugin_paths(const YamlReader& root) {
+  std::vector<std::string> out;
+  if (!root.has("plugin_paths")) {
+    root.ignore("plugin_paths");
+    return out;
+  }
+  const YAML::Node n = root.raw("plugin_paths");
+  if (!n.IsSequence())
+    root.fail("plugin_paths", "expected a list of plugin folders, e.g. [../my_plugins/build]");
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string key = "plugin_paths[" + std::to_string(i) + "]";
+    if (!n[i].IsScalar() || n[i].Scalar().empty())
+      root.fail(key, "expected a folder path (relative to the config file's folder)");
+    fs::path p(n[i].Scalar());
+    if (!p.is_absolute()) p = fs::path(root.file()).parent_path() / p;
+    p = p.lexically_normal();
+    std::error_code ec;
+    if (!fs::is_directory(p, ec))
+      root.fail(key, "not a folder: " + p.string() + " (paths are relative to the config file's folder)");
+    out.push_back(p.string());
+  }
+  return out;
+}
 }  // namespace
 
 Config load_config(const std::string& file) {
-  YamlReader root = YamlReader::load_file(file);
+  YamlReader root = YamlReader::load_file(find_data_file(file, true));
   Config c;
   c.file = root.file();
 
@@ -129,6 +155,7 @@ Config load_config(const std::string& file) {
     root.ignore("cache_dir");
     c.cache_dir = default_cache_dir();
   }
+  c.plugin_paths = read_plugin_paths(root);
   root.finish();
   return c;
 }

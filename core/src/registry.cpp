@@ -10,11 +10,11 @@
 #include <mutex>
 #include <set>
 
-#include "throwkit/build_paths.hpp"
 #include "throwkit/end_effector.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/feasibility.hpp"
 #include "throwkit/flight_model.hpp"
+#include "throwkit/install_paths.hpp"
 #include "throwkit/simulator.hpp"
 #include "throwkit/trajectory.hpp"
 
@@ -84,8 +84,9 @@ std::vector<std::string> PluginRegistry::default_search_path() {
       pos = c + 1;
     }
   }
-  out.push_back(build_paths::kPluginBuildDir);
-  out.push_back(build_paths::kPluginInstallDir);
+  // The plugins shipped with the running library: <libdir>/throwkit/plugins once installed
+  // (wherever the prefix was moved to), the build's plugin folder for the build tree's library.
+  if (const auto& own = install_location().plugin_dir; !own.empty()) out.push_back(own);
   return out;
 }
 

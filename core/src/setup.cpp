@@ -21,6 +21,7 @@ std::shared_ptr<Setup> make_setup(const Config& config, const SetupOptions& opt)
   if (!opt.load_plugins) return s;
 
   auto& reg = PluginRegistry::instance();
+  for (const auto& folder : config.plugin_paths) reg.load_folder(folder);  // config's plugin_paths
   auto make = [&](auto tag, const PluginSpec& spec) {
     using T = typename decltype(tag)::type;
     auto p = reg.create<T>(spec.alias);

@@ -7,7 +7,7 @@
 #include <map>
 
 #include "spec.hpp"
-#include "throwkit/build_paths.hpp"
+#include "throwkit/install_paths.hpp"
 
 namespace throwkit::conformance {
 namespace fs = std::filesystem;
@@ -50,10 +50,10 @@ std::string spec_test_name(const ::testing::TestParamInfo<Spec>& info) {
   return n;
 }
 
+// The shipped panda_ball.yaml of the running libthrowkit (share/throwkit, or the source tree).
 std::string default_config() {
-  for (fs::path p : {fs::path(THROWKIT_SOURCE_DIR) / "configs/panda_ball.yaml",
-                     fs::path(build_paths::kDataInstallDir) / "configs/panda_ball.yaml"})
-    if (fs::exists(p)) return p.string();
+  for (const auto& p : throwkit::data_file_candidates("configs/panda_ball.yaml"))
+    if (fs::exists(p)) return p;
   return "";
 }
 
@@ -65,11 +65,16 @@ Spec read_spec_file(const std::string& file) {
   s.kind = s.alias.substr(0, s.alias.find('/'));
   s.name = r.get_string("name", s.alias);
   if (r.has("config")) {
-    // relative to the repository root first, then to the spec file
+    // relative to the spec file, else where load_config looks (the shipped data folder)
     std::string c = r.get_string("config");
-    fs::path a = fs::path(THROWKIT_SOURCE_DIR) / c, b = fs::path(s.file).parent_path() / c;
-    s.config = fs::exists(a) ? a.string() : b.string();
-    if (!fs::exists(s.config)) r.fail("config", "file not found: " + c);
+    std::vector<std::string> tried{(fs::path(s.file).parent_path() / c).string()};
+    for (const auto& p : throwkit::data_file_candidates(c)) tried.push_back(p);
+    std::string list;
+    for (const auto& p : tried) {
+      if (s.config.empty() && fs::exists(p)) s.config = p;
+      list += (list.empty() ? "" : ", ") + p;
+    }
+    if (s.config.empty()) r.fail("config", "file not found: " + c + " (tried " + list + ")");
   } else {
     s.config = default_config();
   }

@@ -1,5 +1,6 @@
 # ctest driver: install the build to WORK_DIR/prefix, configure + build the example plugin
-# against it with find_package(throwkit), then run the installed conformance runner on it.
+# (SOURCE_DIR = examples/flight_plugin, a project of its own) against it with
+# find_package(throwkit), then run the installed conformance runner on it.
 file(REMOVE_RECURSE ${WORK_DIR})
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)

@@ -1,9 +1,7 @@
 # throwkit_experiments: the experiments of the deliverable and their reports (Table 1 in the
 # simulator, the cost of each perturbation), the experiment range and its seeded target draws,
 # the simulation trials. On the core library only (plugins are reached through the registry).
-add_library(throwkit_experiments STATIC
+add_library(throwkit_experiments SHARED
   src/experiment_range.cpp src/perturbations.cpp src/sim_trials.cpp src/table1.cpp src/table1_report.cpp)
-target_include_directories(throwkit_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(throwkit_experiments PUBLIC throwkit_core)
-target_compile_options(throwkit_experiments PRIVATE ${THROWKIT_WARNINGS})
-set_target_properties(throwkit_experiments PROPERTIES POSITION_INDEPENDENT_CODE ON)
+throwkit_app_library(throwkit_experiments experiments)

@@ -17,6 +17,8 @@
 //   brt:      {...}   # see brt.hpp
 //   planner:  {...}   # see planner.hpp
 //   cache_dir: ...    # optional, default: default_cache_dir()
+//   plugin_paths: [../my_plugins/build]  # optional: extra plugin folders make_setup loads
+//                                        # (after THROWKIT_PLUGIN_PATH and the shipped plugins)
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
@@ -46,9 +48,15 @@ struct Config {
   YAML::Node brt, planner;  ///< sections validated by their owners when a Setup is made
   std::string cache_dir;
   std::vector<double> start_q;  ///< optional default start configuration (empty: limits midpoint)
+  /// Extra plugin folders (absolute, existing), loaded by make_setup before it creates plugins.
+  std::vector<std::string> plugin_paths;
 };
 
-/// Loads and validates a config file. Paths in it are relative to the file's folder.
+/// Loads and validates a config file. Paths in it are relative to the file's folder. `file` is
+/// looked up with find_data_file (install_paths.hpp): as given (relative to the working
+/// directory), else in the installed share/throwkit folder (the source tree for a build-tree
+/// library), e.g. "configs/panda_ball.yaml" or just "panda_ball.yaml" (share/throwkit/configs/).
+/// A file found nowhere: throwkit::Error naming every place tried.
 Config load_config(const std::string& file);
 
 /// Reads a plugin's `params` node strictly (null node: no keys).

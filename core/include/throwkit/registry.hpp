@@ -1,6 +1,9 @@
 #pragma once
 // Plugin registry on ignition-plugin. Loads every shared library found on THROWKIT_PLUGIN_PATH
-// (colon-separated folders or .so files) and in the build and install plugin folders, refuses
+// (colon-separated folders or .so files), then in the plugin folder shipped with the running
+// libthrowkit (install_paths.hpp: <libdir>/throwkit/plugins, or the build tree's), then in a
+// config's plugin_paths (make_setup); a library file name already loaded is skipped (the first
+// folder wins). It refuses
 // libraries built against another throwkit plugin API version, and instantiates plugins by alias
 // ("flight/gravity"). Kinds are the alias prefixes: flight, feasibility, trajectory, effector, sim;
 // each kind is one interface. Code that needs "a plugin that can do X" asks for the interface
@@ -41,7 +44,8 @@ class PluginRegistry {
   void load_library(const std::string& path);
   /// Loads every lib*.so in a folder; a failing library is recorded in errors(), not thrown.
   void load_folder(const std::string& folder);
-  /// Default search path: $THROWKIT_PLUGIN_PATH, then the build folder, then the install folder.
+  /// Default search path: $THROWKIT_PLUGIN_PATH, then the running library's own plugin folder
+  /// (install_location().plugin_dir).
   static std::vector<std::string> default_search_path();
 
   std::vector<PluginInfo> plugins() const;

@@ -22,6 +22,7 @@
 #include <tuple>
 
 #include "throwkit/error.hpp"
+#include "throwkit/install_paths.hpp"
 #include "throwkit/planner.hpp"
 #include "throwkit_pneumatic/tool.hpp"
 #include "throwkit/robot_model.hpp"
@@ -117,7 +118,7 @@ Ik6 solve_ik6(const RobotModel& m, RobotWorkspace& ws, const Eigen::Isometry3d& 
 SequencePoses load_sequence_poses(const std::string& file, int dof) {
   SequencePoses p;
   p.file = file;
-  const YamlReader r = YamlReader::load_file(file);
+  const YamlReader r = YamlReader::load_file(find_data_file(file));  // cwd, else share/throwkit
   if (r.has("start")) {
     const YamlReader s = r.child("start");
     auto q = s.get_doubles("q", static_cast<size_t>(dof));

@@ -92,8 +92,9 @@ struct SequencePoses {
   int max_retime = 6;
 };
 
-/// Reads a poses file strictly; `dof` checks joint vector lengths. Throws throwkit::Error naming
-/// the file and key.
+/// Reads a poses file strictly; `dof` checks joint vector lengths. `file` is looked up like a
+/// config (find_data_file: the working directory, else share/throwkit). Throws throwkit::Error
+/// naming the file and key.
 SequencePoses load_sequence_poses(const std::string& file, int dof);
 
 /// A valve or gripper command of the sequence.
