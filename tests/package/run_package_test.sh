@@ -9,8 +9,9 @@
 # plugin loaded from the prefix, nothing else), `throwkit plan` on the shipped ball and both
 # pneumatic configs (status ok), a config looked up in share/throwkit by a relative path, the
 # error for a missing config naming the places tried; the examples (examples/, with the
-# flight plugin) and a program including every installed header built against the prefix with
-# find_package(throwkit); throwkit-conformance on the example plugin; each example run.
+# flight plugin) and (deb) a program including every installed header, each header in a
+# translation unit of its own, built against the prefix with find_package(throwkit);
+# throwkit-conformance on the example plugin; each example run.
 # THROWKIT_CACHE_DIR (set by ctest) reuses the BRT and hedgehog caches.
 set -euo pipefail
 mode=$1 build=$(realpath "$2") src=$(realpath "$3")
@@ -29,7 +30,8 @@ case $mode in
     log "cpack -G DEB"
     cpack --config "$build/CPackConfig.cmake" -G DEB -B "$work/cpack" > "$work/cpack.log" || { cat "$work/cpack.log"; exit 1; }
     deb=$(ls "$work"/cpack/throwkit_*.deb)
-    dpkg-deb -I "$deb" | sed -n '/Package:/,$p'
+    for f in Package Version Depends Recommends Installed-Size; do echo "$f: $(dpkg-deb -f "$deb" $f)"; done
+    test -n "$(dpkg-deb -f "$deb" Depends)" || { echo "the package has no Depends" >&2; exit 1; }
     dpkg-deb -x "$deb" "$work/root"
     prefix=$work/root/usr ;;
   move)
@@ -70,12 +72,14 @@ cmake -S "$src/examples" -B examples -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD
   -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF "${launcher[@]}" > examples.log
 grep -q "throwkit_DIR:PATH=$prefix/" examples/CMakeCache.txt || { grep throwkit_DIR examples/CMakeCache.txt; exit 1; }
 cmake --build examples -j2 > examples_build.log || { cat examples_build.log; exit 1; }
-cmake -S "$src/tests/package/headers" -B headers -DCMAKE_PREFIX_PATH="$prefix" \
-  -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF "${launcher[@]}" > headers.log
-grep "installed headers" headers.log
-cmake --build headers -j2 > headers_build.log || { cat headers_build.log; exit 1; }
-headers/installed_headers | tee headers_run.log
-grep -qF "data $share" headers_run.log
+if [ "$mode" = deb ]; then  # the same files as the moved prefix: compiled once
+  cmake -S "$src/tests/package/headers" -B headers -DCMAKE_PREFIX_PATH="$prefix" \
+    -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF "${launcher[@]}" > headers.log
+  grep "installed headers" headers.log
+  cmake --build headers -j2 > headers_build.log || { cat headers_build.log; exit 1; }
+  headers/installed_headers | tee headers_run.log
+  grep -qF "data $share" headers_run.log
+fi
 
 plugin=examples/flight_plugin/libexample_linear_drag.so
 log "throwkit-conformance $plugin"
