@@ -57,14 +57,14 @@ TEST(Service, PlanRequestMatchesAPlannerOfItsOwn) {
   ASSERT_TRUE(p.feasible) << p.reason;  // the config's default target is feasible
   EXPECT_EQ(r.at("status"), std::string(to_string(p.status)));
   EXPECT_EQ(r.at("feasible"), p.feasible);
-  EXPECT_DOUBLE_EQ(r.at("plan").at("release").at("time").get<double>(), p.release.time);
+  EXPECT_NEAR(r.at("plan").at("release").at("time").get<double>(), p.release.time, 1e-6);  // the JSON has 6 decimals
   EXPECT_EQ(r.at("plan").at("candidates").get<int>(), p.candidates);
   EXPECT_TRUE(r.at("plan").contains("trajectory"));
 
   json lean = s.handle_line(R"({"op": "plan", "id": 2, "target": [0.9, 0.3, -0.2], "samples": false})");
   ASSERT_TRUE(lean.at("ok").get<bool>()) << lean.dump();
   EXPECT_FALSE(lean.at("plan").contains("trajectory"));
-  EXPECT_DOUBLE_EQ(lean.at("plan").at("release").at("time").get<double>(), p.release.time);
+  EXPECT_NEAR(lean.at("plan").at("release").at("time").get<double>(), p.release.time, 1e-6);  // the JSON has 6 decimals
 }
 
 TEST(Service, PlanFromAGivenStateStartsThere) {
@@ -81,8 +81,8 @@ TEST(Service, PlanFromAGivenStateStartsThere) {
   ASSERT_TRUE(r.at("ok").get<bool>()) << r.dump();
   EXPECT_EQ(r.at("status"), std::string(to_string(p.status)));
   if (p.feasible) {
-    EXPECT_DOUBLE_EQ(r.at("plan").at("release").at("time").get<double>(), p.release.time);
-    EXPECT_NEAR(r.at("plan").at("trajectory").at("qd")[0][1].get<double>(), 0.2, 1e-12);
+    EXPECT_NEAR(r.at("plan").at("release").at("time").get<double>(), p.release.time, 1e-6);  // the JSON has 6 decimals
+    EXPECT_NEAR(r.at("plan").at("trajectory").at("qd")[0][1].get<double>(), 0.2, 1e-6);
   }
 }
 
@@ -186,9 +186,9 @@ TEST(Service, ReplanFromARememberedPlanStartsAtItsStateAtT) {
   ThrowPlan re = own.plan(q);
   EXPECT_EQ(r.at("status"), std::string(to_string(re.status)));
   if (re.feasible) {
-    EXPECT_DOUBLE_EQ(r.at("plan").at("release").at("time").get<double>(), re.release.time);
+    EXPECT_NEAR(r.at("plan").at("release").at("time").get<double>(), re.release.time, 1e-6);  // the JSON has 6 decimals
     // its trajectory starts at that state
-    EXPECT_NEAR(r.at("plan").at("trajectory").at("q")[0][2].get<double>(), at_t.q[2], 1e-9);
+    EXPECT_NEAR(r.at("plan").at("trajectory").at("q")[0][2].get<double>(), at_t.q[2], 1e-6);
   }
   // replan without a target keeps the remembered plan's
   json same = s.handle_line(json({{"op", "replan"}, {"id", "p3"}, {"from", {{"plan", "p1"}, {"t", 0.0}}}}).dump());
