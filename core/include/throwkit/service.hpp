@@ -113,7 +113,7 @@ class Service {
   bool shutdown_ = false;
 };
 
-/// Reads one line (up to '\n', which is dropped; a trailing '\r' is dropped too) into `line`,
+/// Reads one line (up to `\n`, which is dropped; a trailing `\r` is dropped too) into `line`,
 /// keeping at most max_bytes + 1 bytes of it and discarding the rest, so memory stays bounded
 /// whatever the input; a longer line then fails Service::handle_line's length check. Returns false
 /// at end of input with nothing read.
