@@ -51,6 +51,7 @@ std::string_view to_string(Quantity q) {
     case Quantity::pressure: return "pressure";
     case Quantity::exit_speed: return "exit_speed";
     case Quantity::size: return "size";
+    case Quantity::mounting_surface: return "mounting_surface";
   }
   return "unknown";
 }

@@ -26,4 +26,21 @@ struct Environment {
   double box_depth = 0.15;      ///< wall height of the box (m)
 };
 
+/// Signed distance (m) from point p (arm base frame) to the mounting surface's solid: > 0 outside
+/// it, < 0 inside. A plane is the half-space below z = height; a box is axis-aligned.
+double surface_distance(const MountingSurface& surface, const Eigen::Vector3d& p);
+
+/// "the mounting surface (plane z = 0.000 m)" or "the mounting surface (box centre [..] m, size
+/// [..] m)", for messages.
+std::string describe(const MountingSurface& surface);
+
+/// Why a target box (opening `box`, walls `depth` m tall below the opening) cannot stand where it
+/// is: it intersects the mounting surface by more than kSurfaceContactTolerance along every axis
+/// (a box standing on the surface or against its side is fine). Empty when it does not.
+std::string target_box_conflict(const MountingSurface& surface, const TargetBox& box, double depth);
+
+/// Overlap (m) up to which a target box touching the mounting surface counts as standing on or
+/// beside it rather than in it.
+inline constexpr double kSurfaceContactTolerance = 1e-3;
+
 }  // namespace throwkit

@@ -18,6 +18,8 @@ struct ObjectModel {
 
   /// Half of the largest horizontal extent: how far the object reaches past its centre (m).
   double half_size() const { return 0.5 * size.head<2>().maxCoeff(); }
+  /// Radius (m) of the sphere around the centre that holds the object in any orientation.
+  double bounding_radius() const { return shape == Shape::Sphere ? 0.5 * size.x() : 0.5 * size.norm(); }
 };
 
 /// Loads and validates an object YAML; throws throwkit::Error naming the file and key.

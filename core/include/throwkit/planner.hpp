@@ -79,18 +79,30 @@ PlannerOptions load_planner_options(const Config& config);
 
 /// Where a flown release state crosses the box opening height, and by how much it clears the rim.
 struct LandingCheck {
-  bool in_box = false;
+  bool in_box = false;     ///< lands in the opening (and, with a surface, flies clear of it)
   Eigen::Vector3d landing = Eigen::Vector3d::Zero();
   double margin = 0;       ///< distance to the nearest (shrunk) edge of the opening, < 0 outside (m)
   double flight_time = 0;  ///< s
+  /// With a mounting surface: the first time (s after release) at which the object's bounding
+  /// sphere touches the surface on its way to the opening, NaN when it flies clear.
+  double surface_contact = NAN;
+  Eigen::Vector3d contact_point = Eigen::Vector3d::Zero();  ///< object centre then (world frame, m)
 };
 
 /// Flies the object centre's state (p in m, v in m/s, world frame) with the flight model to the
 /// box opening height and checks it against the opening shrunk by the object's half size and
 /// `tolerance` (m). A state that never descends through that height gives in_box = false and
-/// margin = -infinity.
+/// margin = -infinity. With `surface` (its frame shifted by `surface_origin` in the world, the
+/// mobile base's position), the whole flight from release to the opening is also checked against
+/// it: the object's bounding sphere (ObjectModel::bounding_radius), sampled at most
+/// kFlightCheckStep m apart, must stay outside the surface's solid; a flight that touches it
+/// gives in_box = false with surface_contact set.
 LandingCheck check_landing(const FlightModel& flight, const ObjectModel& object, const TargetBox& box,
-                           const Eigen::Vector3d& p, const Eigen::Vector3d& v, double tolerance = 0);
+                           const Eigen::Vector3d& p, const Eigen::Vector3d& v, double tolerance = 0,
+                           const MountingSurface* surface = nullptr,
+                           const Eigen::Vector3d& surface_origin = Eigen::Vector3d::Zero());
+/// Largest distance (m) between consecutive flight samples of the surface check.
+inline constexpr double kFlightCheckStep = 0.005;
 
 /// Release state of a trajectory at time t (s): the object centre's position (m) and velocity
 /// (m/s) in the world frame (the arm base frame plus the mobile base's x, y). Allocation-free;
@@ -113,8 +125,14 @@ struct WindowResult {
 WindowResult tolerated_window(const Setup& setup, const Trajectory& traj, const TargetBox& box, double t_rel,
                               double req_begin, double req_end, double step, double tolerance = 0);
 
-/// The query with its current state checked (sizes, finite values, joint position limits) and
-/// missing velocities/accelerations filled with zeros. Throws throwkit::Error on malformed input.
+/// Largest side (m) of a target box opening a query may give.
+inline constexpr double kMaxBoxOpening = 10.0;
+/// Largest distance (m) of a target from the arm base (horizontally and vertically).
+inline constexpr double kMaxTargetDistance = 100.0;
+
+/// The query with its current state checked (sizes, finite values, joint position limits; the box
+/// opening in (0, kMaxBoxOpening], the target within kMaxTargetDistance) and missing
+/// velocities/accelerations filled with zeros. Throws throwkit::Error on malformed input.
 ThrowQuery checked_query(const RobotModel& robot, const ThrowQuery& query);
 
 /// Least time for one DoF from (x0, v0) to (x1, v1) with |velocity| <= V and |acceleration| <= A

@@ -10,8 +10,8 @@ namespace throwkit {
 /// How a plan query ended. Exactly one value; `ok` is the only one with a trajectory.
 enum class PlanStatus {
   ok,                    ///< a verified throw
-  invalid_query,         ///< the query cannot be thrown at as posed (reserved: no shipped planner returns it yet;
-                         ///< malformed queries throw throwkit::Error instead)
+  invalid_query,         ///< the query cannot be thrown at as posed: the target box intersects the mounting
+                         ///< surface (malformed queries throw throwkit::Error instead)
   no_candidate,          ///< the proposers found no release state for this target
   none_landing,          ///< every candidate's release, as its trajectory produces it, misses the box
   none_within_limits,    ///< every trajectory tried breaks a limit (generation or verification)
@@ -41,6 +41,7 @@ enum class Quantity {
   pressure,
   exit_speed,
   size,
+  mounting_surface,  ///< the object's flight passes through the mounting surface
 };
 std::string_view to_string(Quantity q);
 

@@ -11,8 +11,33 @@
 
 namespace throwkit {
 
+namespace {
+// The first time in [0, t_end] (s) at which the object's bounding sphere, flown from s0, touches
+// the surface (shifted by `origin`), with the object centre then; NaN when it stays clear. The
+// flight is stepped so consecutive samples are at most kFlightCheckStep apart (the distance
+// flown, bounded by |v| t + g t^2 / 2 with g from the acceleration at release and 9.81 m/s^2).
+double first_surface_contact(const FlightModel& flight, const ObjectModel& object, const MountingSurface& surface,
+                             const Eigen::Vector3d& origin, const ObjectState& s0, double t_end,
+                             Eigen::Vector3d& at) {
+  const double g = std::max(9.81, flight.acceleration(s0).norm());
+  const double path = s0.v.norm() * t_end + 0.5 * g * t_end * t_end;
+  const int steps = std::clamp(static_cast<int>(std::ceil(path / kFlightCheckStep)), 8, 100000);
+  const double dt = t_end / steps, r = object.bounding_radius();
+  ObjectState s = s0;
+  for (int k = 0; k <= steps; ++k) {
+    if (k > 0) s = flight.propagate(s, dt);
+    if (surface_distance(surface, s.p - origin) < r) {
+      at = s.p;
+      return k * dt;
+    }
+  }
+  return NAN;
+}
+}  // namespace
+
 LandingCheck check_landing(const FlightModel& flight, const ObjectModel& object, const TargetBox& box,
-                           const Eigen::Vector3d& p, const Eigen::Vector3d& v, double tolerance) {
+                           const Eigen::Vector3d& p, const Eigen::Vector3d& v, double tolerance,
+                           const MountingSurface* surface, const Eigen::Vector3d& surface_origin) {
   LandingCheck c;
   c.margin = -std::numeric_limits<double>::infinity();
   const double t = flight.time_to_height({p, v}, box.center.z(), 10.0);
@@ -26,6 +51,10 @@ LandingCheck check_landing(const FlightModel& flight, const ObjectModel& object,
   const double hy = 0.5 * box.size.y() - object.half_size() - tolerance;
   c.margin = std::min(hx - std::abs(dx), hy - std::abs(dy));
   c.in_box = c.margin >= 0;
+  if (surface) {
+    c.surface_contact = first_surface_contact(flight, object, *surface, surface_origin, {p, v}, t, c.contact_point);
+    if (!std::isnan(c.surface_contact)) c.in_box = false;
+  }
   return c;
 }
 
@@ -61,6 +90,17 @@ WindowResult tolerated_window(const Setup& setup, const Trajectory& traj, const 
 
 namespace planning {
 
+Eigen::Vector3d base_shift_at(const Setup& setup, const Trajectory& traj, double t) {
+  const RobotModel& m = setup.robot;
+  if (!m.base.present) return Eigen::Vector3d::Zero();
+  constexpr int kMax = kMaxDofs;
+  const int n = traj.dofs();
+  if (n > kMax) throw Error("base_shift_at: the trajectory has " + std::to_string(n) + " DoFs, more than kMaxDofs");
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1> q(n), qd(n), qdd(n);
+  traj.sample(t, q, qd, qdd);
+  return {q[m.dof()], q[m.dof() + 1], 0.0};
+}
+
 WindowResult tolerated_window(const Setup& setup, RobotWorkspace& ws, const Trajectory& traj, const TargetBox& box,
                               double t_rel, double req_begin, double req_end, double step, double tolerance) {
   WindowResult w;
@@ -69,7 +109,8 @@ WindowResult tolerated_window(const Setup& setup, RobotWorkspace& ws, const Traj
   auto lands = [&](double t, Eigen::Vector3d* at) {
     if (t < 0 || t > traj.duration()) return false;
     release_state_at(setup, ws, traj, t, p, v);
-    LandingCheck c = check_landing(*setup.flight, setup.object, box, p, v, tolerance);
+    LandingCheck c = check_landing(*setup.flight, setup.object, box, p, v, tolerance, &setup.config.env.mounting,
+                                   base_shift_at(setup, traj, t));
     last_margin = c.margin;
     if (at) *at = c.landing;
     return c.in_box;

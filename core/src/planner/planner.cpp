@@ -48,6 +48,17 @@ PlannerOptions load_planner_options(const Config& config) {
 ThrowQuery checked_query(const RobotModel& m, const ThrowQuery& query) {
   const int n = m.total_dof();
   require_finite(query.box.center, "target");
+  // the box opening: a typo of 1e9 m would make every landing check pass (and the BRT/window work
+  // meaningless); at most kMaxBoxOpening per side
+  const Eigen::Vector2d& size = query.box.size;
+  if (!size.allFinite() || !(size.minCoeff() > 0) || size.maxCoeff() > kMaxBoxOpening || !std::isfinite(query.box.yaw))
+    throw Error("target box: opening " + planning::fmt(size.x()) + " x " + planning::fmt(size.y()) + " m, yaw " +
+                planning::fmt(query.box.yaw) + " rad: the sides must be in (0, " + planning::fmt(kMaxBoxOpening, 1) +
+                "] m and the yaw finite (config target_box.size)");
+  if (std::abs(query.box.center.z()) > kMaxTargetDistance || query.box.center.head<2>().norm() > kMaxTargetDistance)
+    throw Error("target (" + planning::fmt(query.box.center.x()) + ", " + planning::fmt(query.box.center.y()) + ", " +
+                planning::fmt(query.box.center.z()) + ") m is more than " + planning::fmt(kMaxTargetDistance, 0) +
+                " m from the arm base");
   if (query.current.q.size() != n)
     throw Error("current state has " + std::to_string(query.current.q.size()) + " joint positions, the robot has " +
                 std::to_string(n) + " DoFs");
@@ -156,6 +167,18 @@ ThrowPlan Planner::plan(const ThrowQuery& query) const {
   plan.box = query.box;
   plan.dt = opt_.dt;
   const ThrowQuery q = checked_query(setup_.robot, query);
+  // A box that stands in the mounting surface cannot be thrown into (a mobile base's surface moves
+  // with it: there the flight check of each candidate applies).
+  if (!setup_.robot.base.present) {
+    const std::string conflict = target_box_conflict(setup_.config.env.mounting, q.box, setup_.config.env.box_depth);
+    if (!conflict.empty()) {
+      plan.status = PlanStatus::invalid_query;
+      plan.feasible = false;
+      plan.reason = conflict;
+      plan.timing.total = ms_since(t_start);
+      return plan;
+    }
+  }
   // A static release (pneumatic tool) is planned by the effector's own planner.
   if (setup_.effector->capabilities().static_release) return setup_.effector->plan_static_release(setup_, q, opt_);
 

@@ -26,7 +26,7 @@ std::string rejection_label(const Rejection& r) {
                                                         : " velocity limits";
       return "trajectory generation [" + part + "]";
     }
-    case Stage::landing: return "landing check";
+    case Stage::landing: return r.quantity == Quantity::mounting_surface ? "landing check [mounting surface]" : "landing check";
     case Stage::verification:
       if (r.part == MotionPart::none) return "verifier";
       return "verifier [" + std::string(to_string(r.quantity)) + " in the " + std::string(to_string(r.part)) + "]";

@@ -164,7 +164,17 @@ class Search {
     }
     Eigen::Vector3d p, v;
     release_state_at(in.setup, in.ws.robot, res.trajectory, res.trajectory.target_time(), p, v);
-    lc = check_landing(*in.setup.flight, in.setup.object, in.query.box, p, v, in.options.landing_tolerance);
+    const double t_rel = res.trajectory.target_time();
+    lc = check_landing(*in.setup.flight, in.setup.object, in.query.box, p, v, in.options.landing_tolerance,
+                       &in.setup.config.env.mounting, base_shift_at(in.setup, res.trajectory, t_rel));
+    if (!std::isnan(lc.surface_contact)) {
+      in.tally.add(Stage::landing, Quantity::mounting_surface, MotionPart::none, "planner", -1, NAN, [&] {
+        return "the flight passes through " + describe(in.setup.config.env.mounting) + " " +
+               fmt(lc.surface_contact) + " s after release, at (" + fmt(lc.contact_point.x()) + ", " +
+               fmt(lc.contact_point.y()) + ", " + fmt(lc.contact_point.z()) + ")";
+      });
+      return false;
+    }
     if (!lc.in_box) {
       in.tally.add(Stage::landing, Quantity::landing, MotionPart::none, "planner", -1, NAN, [&] {
         return "lands at (" + fmt(lc.landing.x()) + ", " + fmt(lc.landing.y()) + "), margin " + fmt(lc.margin) + " m";

@@ -102,6 +102,10 @@ void order_candidates(std::vector<Scored>& order, const std::vector<ThrowCandida
 
 // ---- landing.cpp
 
+/// Where the mounting surface's frame is in the world at trajectory time t: the mobile base's
+/// (x, y) then (zero without a base; the surface moves with the base).
+Eigen::Vector3d base_shift_at(const Setup& setup, const Trajectory& traj, double t);
+
 /// tolerated_window (planner.hpp) with the caller's workspace.
 WindowResult tolerated_window(const Setup& setup, RobotWorkspace& ws, const Trajectory& traj, const TargetBox& box,
                               double t_rel, double req_begin, double req_end, double step, double tolerance);

@@ -501,10 +501,18 @@ void StaticReleaseSearch::evaluate(const PoseChoice& pc) {
     return;
   }
   const Eigen::Vector3d v_exit = sh.speed * z;
-  Eigen::Vector3d p_world = p;
-  if (m_.base.present) p_world.head<2>() += q_.current.q.tail<2>();
-  const LandingCheck lc =
-      check_landing(*setup_.flight, setup_.object, query_.box, p_world, v_exit, opt_.landing_tolerance);
+  Eigen::Vector3d p_world = p, base_shift = Eigen::Vector3d::Zero();
+  if (m_.base.present) base_shift.head<2>() = q_.current.q.tail<2>();
+  p_world += base_shift;
+  const LandingCheck lc = check_landing(*setup_.flight, setup_.object, query_.box, p_world, v_exit,
+                                        opt_.landing_tolerance, &setup_.config.env.mounting, base_shift);
+  if (!std::isnan(lc.surface_contact)) {
+    rejections_.add(rejection(Stage::landing, Quantity::mounting_surface, "landing check",
+                              "the flight passes through " + describe(setup_.config.env.mounting) + " " +
+                                  num(lc.surface_contact) + " s after release"),
+                    "landing check [mounting surface]");
+    return;
+  }
   if (!lc.in_box) {
     rejections_.add(rejection(Stage::landing, Quantity::landing, "landing check",
                               "lands at (" + num(lc.landing.x()) + ", " + num(lc.landing.y()) + "), margin " +
