@@ -37,6 +37,36 @@ std::string kind_of(const std::string& alias) {
   auto slash = alias.find('/');
   return slash == std::string::npos ? std::string() : alias.substr(0, slash);
 }
+
+// Whether the library at `path` holds a plugin class already loaded from another file.
+struct Duplicate {
+  enum class Kind { none, same_file, other_file } kind = Kind::none;
+  std::string class_name, message;
+};
+
+// A library whose plugin classes are already loaded from another file (a renamed copy) must not
+// reach the registry's loader: ignition-plugin keeps the first library's class but swaps in the
+// second library's handle, unloading the first while its factories are still in use (every
+// command crashed). The classes are read with a throw-away loader of its own (the library stays
+// loaded by the caller's handle). The same file under another name (a link) is only skipped.
+Duplicate find_duplicate(const std::string& path, const std::vector<PluginInfo>& loaded) {
+  ignition::plugin::Loader probe;
+  for (const auto& name : probe.LoadLib(path))
+    for (const PluginInfo& other : loaded) {
+      if (other.class_name != name) continue;
+      std::error_code ec;
+      if (fs::equivalent(path, other.library, ec)) return {Duplicate::Kind::same_file, name, {}};
+      std::string aliases;
+      for (const auto& a : probe.AliasesOfPlugin(name))
+        if (a != name) aliases += (aliases.empty() ? "" : ", ") + a;
+      return {Duplicate::Kind::other_file, name,
+              "plugin " + fs::absolute(path).lexically_normal().string() + ": its plugin class " + name +
+                  (aliases.empty() ? "" : " (" + aliases + ")") + " is already loaded from " + other.library +
+                  "; two copies of one plugin are ambiguous: remove one of them from THROWKIT_PLUGIN_PATH or "
+                  "the plugin folders"};
+    }
+  return {};
+}
 }  // namespace
 
 struct PluginRegistry::Impl {
@@ -44,6 +74,7 @@ struct PluginRegistry::Impl {
   std::vector<PluginInfo> infos;
   std::map<std::string, size_t> by_alias;  // alias -> index in infos
   std::set<std::string> loaded_files;      // file names already loaded (first folder wins)
+  std::map<std::string, std::string> conflicts;  // class name -> why it is ambiguous (two libraries)
   std::vector<std::string> errors;
   mutable std::mutex mu;
 };
@@ -110,6 +141,13 @@ void PluginRegistry::load_library(const std::string& path) {
     throw Error("plugin " + path + ": built against throwkit plugin API version " +
                 std::to_string(v) + ", but this throwkit has API version " +
                 std::to_string(kPluginApiVersion) + "; rebuild the plugin against this throwkit");
+  }
+  const Duplicate dup = find_duplicate(path, impl_->infos);
+  if (dup.kind != Duplicate::Kind::none) {
+    ::dlclose(h);
+    if (dup.kind == Duplicate::Kind::same_file) return;  // the same library under another name
+    impl_->conflicts.emplace(dup.class_name, dup.message);
+    throw Error(dup.message);
   }
   auto names = impl_->loader.LoadLib(path);
   ::dlclose(h);  // the loader holds its own handle
@@ -211,6 +249,11 @@ std::shared_ptr<Plugin> PluginRegistry::create_raw(const std::string& alias,
     throw Error(msg);
   }
   const std::string cls = impl_->infos[it->second].class_name;
+  if (auto c = impl_->conflicts.find(cls); c != impl_->conflicts.end()) {
+    const std::string msg = "cannot create plugin '" + alias + "': " + c->second;
+    lock.unlock();
+    throw Error(msg);
+  }
   auto ptr = impl_->loader.Instantiate(cls);
   lock.unlock();
   if (!ptr || !ptr->HasInterface(iface))

@@ -22,6 +22,7 @@
 
 #include "throwkit/dof.hpp"
 #include "throwkit/error.hpp"
+#include "throwkit/input_file.hpp"
 #include "throwkit/yaml_reader.hpp"
 
 namespace throwkit {
@@ -43,6 +44,33 @@ std::string fmt(double v) {
   os.precision(10);
   os << v;
   return os.str();
+}
+
+// Largest length (m) a URDF may give: origins, sizes. A robot cell is a few metres; beyond this
+// the numbers are a typo or an attack (1e300 overflowed the hedgehog build).
+constexpr double kMaxUrdfLength = 1000.0;
+// Largest link mass (kg) a URDF may give.
+constexpr double kMaxUrdfMass = 1e6;
+
+// A URDF <origin> checked: finite position within kMaxUrdfLength, finite rotation. `what` names
+// the file and element.
+Eigen::Isometry3d checked_iso(const urdf::Pose& p, const std::string& what) {
+  const Eigen::Vector3d xyz(p.position.x, p.position.y, p.position.z);
+  const Eigen::Vector4d quat(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
+  if (!xyz.allFinite() || !quat.allFinite())
+    throw Error(what + " <origin>: xyz and rpy must be finite numbers");
+  if (xyz.cwiseAbs().maxCoeff() > kMaxUrdfLength)
+    throw Error(what + " <origin>: xyz (" + fmt(xyz.x()) + ", " + fmt(xyz.y()) + ", " + fmt(xyz.z()) +
+                ") m is beyond the " + fmt(kMaxUrdfLength) + " m a robot model may span");
+  return to_iso(p);
+}
+
+// A URDF length (m) checked: positive, finite and at most kMaxUrdfLength.
+double checked_length(double v, const std::string& what) {
+  if (!(v > 0) || !std::isfinite(v)) throw Error(what + " must be > 0 (got " + fmt(v) + ")");
+  if (v > kMaxUrdfLength)
+    throw Error(what + " " + fmt(v) + " m is beyond the " + fmt(kMaxUrdfLength) + " m a robot model may span");
+  return v;
 }
 
 struct MassPart {
@@ -77,14 +105,7 @@ std::string default_limits_file(const std::string& urdf_file) {
 urdf::ModelInterfaceSharedPtr read_urdf(const std::string& urdf_file) {
   if (!fs::exists(urdf_file))
     throw Error(urdf_file + ": URDF file not found (give the path to a .urdf file)");
-  std::string xml;
-  {
-    std::ifstream in(urdf_file);
-    if (!in) throw Error(urdf_file + ": cannot open the URDF file for reading");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    xml = ss.str();
-  }
+  const std::string xml = read_input_file(urdf_file, kMaxUrdfBytes, "URDF");
   urdf::ModelInterfaceSharedPtr urdf;
   try {
     urdf = urdf::parseURDF(xml);
@@ -148,12 +169,15 @@ class ChainWalk {
   void add_inertial(const urdf::Link& link, const LinkInfo& li) {
     const auto& in = *link.inertial;
     const std::string w = urdf_file_ + ": link '" + link.name + "' <inertial>";
-    if (!std::isfinite(in.mass) || in.mass < 0)
-      throw Error(w + ": mass " + fmt(in.mass) + " must be finite and >= 0");
+    if (!std::isfinite(in.mass) || in.mass < 0 || in.mass > kMaxUrdfMass)
+      throw Error(w + ": mass " + fmt(in.mass) + " must be finite, >= 0 and at most " + fmt(kMaxUrdfMass) + " kg");
     Eigen::Matrix3d I;
     I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
     if (!I.allFinite()) throw Error(w + ": inertia values must be finite");
-    const Eigen::Isometry3d Ti = li.T * to_iso(in.origin);
+    const double i_max = kMaxUrdfMass * kMaxUrdfLength * kMaxUrdfLength;
+    if (I.cwiseAbs().maxCoeff() > i_max)
+      throw Error(w + ": inertia values must be at most " + fmt(i_max) + " kg m^2 (mass bound x length bound squared)");
+    const Eigen::Isometry3d Ti = li.T * checked_iso(in.origin, w);
     MassPart mp;
     mp.m = in.mass;
     mp.c = Ti.translation();
@@ -165,31 +189,26 @@ class ChainWalk {
     CollisionPrimitive cp;
     cp.link = link.name;
     cp.body = li.owner;
-    cp.origin = li.T * to_iso(col.origin);
     const std::string w = urdf_file_ + ": link '" + link.name + "' <collision>";
+    cp.origin = li.T * checked_iso(col.origin, w);
     switch (col.geometry->type) {
       case urdf::Geometry::SPHERE: {
         cp.type = CollisionPrimitive::Type::Sphere;
-        cp.radius = static_cast<const urdf::Sphere&>(*col.geometry).radius;
-        if (!(cp.radius > 0) || !std::isfinite(cp.radius))
-          throw Error(w + ": sphere radius must be > 0");
+        cp.radius = checked_length(static_cast<const urdf::Sphere&>(*col.geometry).radius, w + ": sphere radius");
         break;
       }
       case urdf::Geometry::BOX: {
         cp.type = CollisionPrimitive::Type::Box;
         const auto& d = static_cast<const urdf::Box&>(*col.geometry).dim;
-        cp.box = Eigen::Vector3d(d.x, d.y, d.z);
-        if (!(cp.box.minCoeff() > 0) || !cp.box.allFinite())
-          throw Error(w + ": box size must be three positive numbers");
+        cp.box = Eigen::Vector3d(checked_length(d.x, w + ": box size x"), checked_length(d.y, w + ": box size y"),
+                                 checked_length(d.z, w + ": box size z"));
         break;
       }
       case urdf::Geometry::CYLINDER: {
         cp.type = CollisionPrimitive::Type::Cylinder;
         const auto& c = static_cast<const urdf::Cylinder&>(*col.geometry);
-        cp.radius = c.radius;
-        cp.length = c.length;
-        if (!(cp.radius > 0 && cp.length > 0) || !std::isfinite(cp.radius + cp.length))
-          throw Error(w + ": cylinder radius and length must be > 0");
+        cp.radius = checked_length(c.radius, w + ": cylinder radius");
+        cp.length = checked_length(c.length, w + ": cylinder length");
         break;
       }
       default:
@@ -203,7 +222,7 @@ class ChainWalk {
   /// revolute joint on the chain adds a body.
   LinkInfo child_info(const urdf::Joint& j, const urdf::Link& child, const LinkInfo& li) {
     const std::string w = urdf_file_ + ": joint '" + j.name + "'";
-    const Eigen::Isometry3d origin = to_iso(j.parent_to_joint_origin_transform);
+    const Eigen::Isometry3d origin = checked_iso(j.parent_to_joint_origin_transform, w);
     const bool on_chain = chain_.count(j.name) > 0;
     LinkInfo ci;
     switch (j.type) {
@@ -229,7 +248,8 @@ class ChainWalk {
                       " is not supported (throwkit chains are revolute; prismatic joints "
                       "off the chain, e.g. fingers, are held at their lower limit)");
         const double lower = j.limits ? j.limits->lower : 0.0;
-        if (!std::isfinite(lower)) throw Error(w + ": <limit lower> must be finite");
+        if (!std::isfinite(lower) || std::abs(lower) > kMaxUrdfLength)
+          throw Error(w + ": <limit lower> must be finite and within +-" + fmt(kMaxUrdfLength) + " m");
         Eigen::Vector3d ax(j.axis.x, j.axis.y, j.axis.z);
         if (ax.norm() > 0) ax.normalize();
         ci.owner = li.owner;

@@ -163,6 +163,34 @@ TEST(HedgehogBuild, SerialisationAndCache) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 24: a model whose numbers overflow the build (a joint origin of 1e300, which the URDF
+// loader now refuses, given here directly) is an Error from build(), not std::length_error
+// escaping a worker thread (abort); a failure inside the sampling threads (non-finite joint
+// limits: every sample's tool position is NaN) reaches the caller as the worker's Error, with
+// several threads.
+TEST(HedgehogBuild, ModelErrorsReachTheCallerFromEveryThread) {
+  HedgehogParams P = small_params(false);
+  RobotModel huge = panda();
+  huge.bodies[0].parent_to_joint.translation().z() = 1e300;
+  try {
+    Hedgehog::build(huge, P);
+    ADD_FAILURE() << "no error for a 1e300 m joint origin";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("reach"), std::string::npos) << e.what();
+  }
+  RobotModel nan_limits = panda();
+  nan_limits.limits.q_max[1] = std::nan("");
+  for (int threads : {1, 2, 4}) {
+    P.threads = threads;
+    try {
+      Hedgehog::build(nan_limits, P);
+      ADD_FAILURE() << "no error for NaN joint limits, threads " << threads;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(HedgehogBuild, RejectsBadParameters) {
   HedgehogParams P;
   P.z_step = 0;

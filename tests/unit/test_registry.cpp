@@ -2,8 +2,11 @@
 // API-version mismatch, CLI listing.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "throwkit/error.hpp"
@@ -126,4 +129,54 @@ TEST(RegistryCli, PluginsJsonListsTestPluginsAndTheMismatch) {
   for (auto& e : j["errors"])
     if (e.get<std::string>().find("API version") != std::string::npos) mismatch = true;
   EXPECT_TRUE(mismatch) << out;
+}
+
+// Issue 24: a renamed copy of a loaded plugin (same plugin class, another file name) made every
+// command segfault. It is refused when loaded, naming both files; creating the ambiguous plugin
+// is then an error (not a crash); a link to the same file is skipped silently.
+TEST(Registry, RenamedCopyOfAPluginIsRefusedNamingBothFiles) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("throwkit_dup_plugin_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string orig = kDir + "/libthrowkit_test_flight.so";
+  const std::string copy = (dir / "libthrowkit_renamed_copy.so").string();
+  fs::copy_file(orig, copy, fs::copy_options::overwrite_existing);
+  fs::create_symlink(orig, dir / "libthrowkit_link.so");
+  PluginRegistry reg;
+  reg.load_library(orig);
+  reg.load_library((dir / "libthrowkit_link.so").string());  // the same file: skipped
+  try {
+    reg.load_library(copy);
+    ADD_FAILURE() << "the copy was accepted";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(copy), std::string::npos) << m;
+    EXPECT_NE(m.find("libthrowkit_test_flight.so"), std::string::npos) << m;
+    EXPECT_NE(m.find("flight/test_vacuum"), std::string::npos) << m;
+  }
+  EXPECT_EQ(reg.aliases("flight").size(), 1u);
+  EXPECT_THROW(reg.create<FlightModel>("flight/test_vacuum"), Error);
+  fs::remove_all(dir);
+}
+
+// The same through the CLI: a renamed copy of a shipped plugin on THROWKIT_PLUGIN_PATH; `plan`
+// exits 1 with both files named (it crashed with SIGSEGV before), `plugins` still lists.
+TEST(RegistryCli, RenamedCopyOnThePluginPathExitsOneNamingBothFiles) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("throwkit_dup_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string orig = THROWKIT_BINARY_DIR "/plugins_out/libthrowkit_flight_gravity.so";
+  const std::string copy = (dir / "libthrowkit_gravity_old.so").string();
+  fs::copy_file(orig, copy, fs::copy_options::overwrite_existing);
+  int code = 0;
+  const std::string out = run("THROWKIT_PLUGIN_PATH=" + dir.string() + " " THROWKIT_CLI " plan --config " +
+                                  THROWKIT_SOURCE_DIR "/configs/panda_ball.yaml 2>&1",
+                              code);
+  EXPECT_EQ(code, 1) << out;
+  EXPECT_NE(out.find(copy), std::string::npos) << out;
+  EXPECT_NE(out.find("libthrowkit_flight_gravity.so"), std::string::npos) << out;
+  run("THROWKIT_PLUGIN_PATH=" + dir.string() + " " THROWKIT_CLI " plugins > /dev/null 2>&1", code);
+  EXPECT_NE(code, 139);
+  EXPECT_LT(code, 128) << "killed by a signal";
+  fs::remove_all(dir);
 }

@@ -373,6 +373,35 @@ TEST(RobotModelErrors, MalformedUrdf) {
   expect_error(panda_urdf(), panda_limits(), {panda_urdf(), "no_such_link"}, "no_such_link");
 }
 
+// Absurd or non-finite numbers in the URDF (issue 24: a joint origin of 1e300 made the hedgehog
+// build abort) are refused by the loader, naming the file, the element and the bound.
+TEST(RobotModelErrors, AbsurdUrdfValues) {
+  TempDir t;
+  const std::string urdf = read(panda_urdf());
+  auto with = [&](const std::string& name, const std::string& from, const std::string& to) {
+    std::string s = urdf;
+    const auto k = s.find(from);
+    EXPECT_NE(k, std::string::npos) << from;
+    s.replace(k, from.size(), to);
+    return t.write(name, s);
+  };
+  const std::string joint1 = "<origin xyz=\"0 0 0.333\" rpy=\"0 0 0\"/>";
+  const std::string huge = with("huge.urdf", joint1, "<origin xyz=\"0 0 1e300\" rpy=\"0 0 0\"/>");
+  expect_error(huge, panda_limits(), {huge, "panda_joint1", "origin", "1e+300", "1000 m"});
+  const std::string far = with("far.urdf", joint1, "<origin xyz=\"2000 0 0.333\" rpy=\"0 0 0\"/>");
+  expect_error(far, panda_limits(), {far, "panda_joint1", "2000"});
+  const std::string nan = with("nan.urdf", joint1, "<origin xyz=\"0 nan 0.333\" rpy=\"0 0 0\"/>");
+  expect_error(nan, panda_limits(), {nan});  // urdfdom's number parser may refuse it first
+  const std::string rpy = with("rpy.urdf", joint1, "<origin xyz=\"0 0 0.333\" rpy=\"0 inf 0\"/>");
+  expect_error(rpy, panda_limits(), {rpy});
+  // a collision sphere of 1e9 m and an inertial origin of 1e300
+  const std::string ball = with("ball.urdf", "<sphere radius=\"0.06\"/>", "<sphere radius=\"1e9\"/>");
+  expect_error(ball, panda_limits(), {ball, "panda_link0", "radius", "1000 m"});
+  const std::string com = with("com.urdf", "<origin xyz=\"-0.041018 -0.00014 0.049974\" rpy=\"0 0 0\"/>",
+                               "<origin xyz=\"1e300 -0.00014 0.049974\" rpy=\"0 0 0\"/>");
+  expect_error(com, panda_limits(), {com, "panda_link0", "inertial", "1000 m"});
+}
+
 TEST(RobotModelErrors, BadLimitsYaml) {
   TempDir t;
   const std::string good = read(panda_limits());

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -15,6 +16,7 @@
 
 #include "throwkit/cache.hpp"
 #include "throwkit/error.hpp"
+#include "throwkit/input_file.hpp"
 #include "throwkit/progress.hpp"
 #include "throwkit/robot_model.hpp"
 #include "throwkit/yaml_reader.hpp"
@@ -174,6 +176,9 @@ int Hedgehog::filled() const {
 
 namespace {
 
+constexpr int kMaxReachBins = 100000;
+constexpr double kMaxTableEntries = 5e7;
+
 // What every stage of the build reads: the grid sizes, the cell directions, the joints sampled.
 struct BuildGrid {
   const RobotModel& model;
@@ -191,7 +196,18 @@ struct BuildGrid {
         ndir(nphi * ng), ncells(nz * ndir) {
     double reach_bound = model.tool_offset.translation().norm();
     for (const auto& b : model.bodies) reach_bound += b.parent_to_joint.translation().norm();
-    nreach = static_cast<int>(std::ceil(reach_bound / P.reach_bin)) + 1;
+    // bounded work and memory: the reach bins and the per-thread tables (kMaxTableEntries x 24 B)
+    const double bins = std::ceil(reach_bound / P.reach_bin) + 1;
+    if (!std::isfinite(bins) || bins > kMaxReachBins)
+      throw Error("hedgehog: robot '" + m.name + "': the reach bound (sum of joint origins and tool offset) " +
+                  std::to_string(reach_bound) + " m over reach_bin " + std::to_string(P.reach_bin) +
+                  " m needs more than " + std::to_string(kMaxReachBins) +
+                  " reach bins; check the URDF's joint origins");
+    nreach = static_cast<int>(bins);
+    if (static_cast<double>(ncells) * nreach > kMaxTableEntries)
+      throw Error("hedgehog: " + std::to_string(ncells) + " cells x " + std::to_string(nreach) +
+                  " reach bins exceed the " + std::to_string(static_cast<long long>(kMaxTableEntries)) +
+                  " table entries a build may use; coarsen z_step, phi_step, gamma_step or reach_bin");
     cap = (P.cartesian_cap && model.cartesian.max_speed > 0) ? model.cartesian.max_speed
                                                              : std::numeric_limits<double>::infinity();
     U0.resize(3, ndir);
@@ -240,6 +256,9 @@ void sample_worker(const BuildGrid& g, std::vector<Best>& table, SampleCounts& c
       g.sample_q(i, q);
       jacobian(g.model, ws, q, J);
       const Eigen::Vector3d p = ws.tool.translation();
+      if (!p.allFinite() || !J.allFinite())
+        throw Error("hedgehog: robot '" + g.model.name + "': sample " + std::to_string(i) +
+                    " gives a tool position or Jacobian that is not finite; check the joint limits and the URDF");
       int lo = static_cast<int>(std::ceil((p.z() - hw - P.z_min) / P.z_step - 1e-12));
       int hi = static_cast<int>(std::floor((p.z() + hw - P.z_min) / P.z_step + 1e-12));
       lo = std::max(lo, 0), hi = std::min(hi, nz - 1);
@@ -364,11 +383,23 @@ std::shared_ptr<Hedgehog> Hedgehog::build(const RobotModel& model, const Hedgeho
   nthreads = std::max(1, std::min(nthreads, 64));
   std::vector<std::vector<Best>> tables(nthreads);
   SampleCounts counts;
+  // A failing thread records its exception and stops the others (no chunk left); the first is
+  // rethrown here once every thread has joined.
+  std::vector<std::exception_ptr> failures(static_cast<size_t>(nthreads));
+  auto work = [&](int t) {
+    try {
+      sample_worker(g, tables[static_cast<size_t>(t)], counts, progress);
+    } catch (...) {
+      failures[static_cast<size_t>(t)] = std::current_exception();
+      counts.next.store(std::numeric_limits<std::uint64_t>::max() / 2);
+    }
+  };
   std::vector<std::thread> pool;
-  for (int t = 1; t < nthreads; ++t)
-    pool.emplace_back([&, t] { sample_worker(g, tables[t], counts, progress); });
-  sample_worker(g, tables[0], counts, progress);
+  for (int t = 1; t < nthreads; ++t) pool.emplace_back(work, t);
+  work(0);
   for (auto& th : pool) th.join();
+  for (const auto& f : failures)
+    if (f) std::rethrow_exception(f);
   if (progress) progress->finish();
 
   Cells cells = pareto_cells(g, merge_tables(tables));
@@ -439,8 +470,15 @@ std::shared_ptr<Hedgehog> Hedgehog::deserialize(const std::vector<char>& payload
   for (size_t c = 0; c + 1 < no; ++c)
     if (hh->offsets_[c] > hh->offsets_[c + 1] || hh->offsets_[c + 1] > ne)
       throw Error("hedgehog payload: bad offsets");
-  for (const auto& e : hh->entries_)
+  for (const auto& e : hh->entries_) {
     if (static_cast<std::uint64_t>(e.q_index) >= ne) throw Error("hedgehog payload: bad q index");
+    // contents, not only the checksum: a NaN or negative speed would change every proposal
+    if (!(std::isfinite(e.speed) && e.speed >= 0 && std::isfinite(e.uncapped) && e.uncapped >= e.speed * (1 - 1e-12) &&
+          std::isfinite(e.reach) && e.reach >= 0 && std::isfinite(e.height) && std::isfinite(e.azimuth)))
+      throw Error("hedgehog payload: an entry is not finite or out of range");
+  }
+  for (double q : hh->qs_)
+    if (!std::isfinite(q)) throw Error("hedgehog payload: a configuration is not finite");
   hh->stats_.cells = hh->params_.cells();
   hh->stats_.filled = hh->filled();
   return hh;
@@ -496,51 +534,67 @@ std::shared_ptr<const Hedgehog> build_or_load_hedgehog(const RobotModel& model,
   Progress bar("velocity hedgehog", static_cast<std::size_t>(params.samples), progress);
   auto hh = Hedgehog::build(model, params, &bar);
   hh->mutable_stats().cache_key = key;
-  if (!path.empty()) cache_write(path, "hedgehog", kHedgehogFormatVersion, key, hh->serialize());
+  if (!path.empty()) {
+    // a cache that cannot be written (read-only folder, disk full, a directory in the way) costs
+    // the next run a rebuild, not this one its plan: warn and keep the hedgehog in memory
+    try {
+      cache_write(path, "hedgehog", kHedgehogFormatVersion, key, hh->serialize());
+    } catch (const Error& e) {
+      std::cerr << "throwkit: warning: could not cache the hedgehog: " << e.what() << "\n";
+    }
+  }
   return hh;
 }
 
 std::vector<double> read_npy_f64(const std::string& file, std::vector<std::size_t>& shape) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(file + ": cannot open .npy file");
-  char magic[8];
-  in.read(magic, 8);
-  if (!in || std::memcmp(magic, "\x93NUMPY", 6) != 0) throw Error(file + ": not a .npy file (bad magic)");
+  const std::string all = read_input_file(file, kMaxTableBytes, ".npy");
+  std::size_t pos = 0;
+  auto take = [&](std::size_t n, const char* what) {
+    if (all.size() - pos < n) throw Error(file + ": truncated .npy " + what);
+    const char* p = all.data() + pos;
+    pos += n;
+    return p;
+  };
+  const char* magic = take(8, "header");
+  if (std::memcmp(magic, "\x93NUMPY", 6) != 0) throw Error(file + ": not a .npy file (bad magic)");
   std::uint32_t hlen = 0;
   if (magic[6] == 1) {
-    unsigned char b[2];
-    in.read(reinterpret_cast<char*>(b), 2);
+    const auto* b = reinterpret_cast<const unsigned char*>(take(2, "header"));
     hlen = b[0] | (b[1] << 8);
   } else {
-    unsigned char b[4];
-    in.read(reinterpret_cast<char*>(b), 4);
+    const auto* b = reinterpret_cast<const unsigned char*>(take(4, "header"));
     hlen = b[0] | (b[1] << 8) | (b[2] << 16) | (static_cast<std::uint32_t>(b[3]) << 24);
   }
-  std::string header(hlen, '\0');
-  in.read(header.data(), hlen);
-  if (!in) throw Error(file + ": truncated .npy header");
+  const std::string header(take(hlen, "header"), hlen);
   if (header.find("'descr': '<f8'") == std::string::npos)
     throw Error(file + ": only little-endian float64 ('<f8') .npy files are supported");
   if (header.find("'fortran_order': False") == std::string::npos)
     throw Error(file + ": Fortran-order .npy files are not supported");
   auto a = header.find("'shape': (");
-  auto b = header.find(')', a);
+  auto b = a == std::string::npos ? a : header.find(')', a);
   if (a == std::string::npos || b == std::string::npos) throw Error(file + ": no shape in .npy header");
   std::string dims = header.substr(a + 10, b - a - 10);
   shape.clear();
-  std::size_t total = 1, pos = 0;
-  while (pos < dims.size()) {
-    while (pos < dims.size() && (dims[pos] == ' ' || dims[pos] == ',')) ++pos;
-    if (pos >= dims.size()) break;
-    std::size_t used = 0;
-    std::size_t d = std::stoull(dims.substr(pos), &used);
+  // the shape must describe exactly the data the file holds (no allocation from the header alone)
+  const std::size_t values = (all.size() - pos) / sizeof(double);
+  std::size_t total = 1, at = 0;
+  while (at < dims.size()) {
+    while (at < dims.size() && (dims[at] == ' ' || dims[at] == ',')) ++at;
+    if (at >= dims.size()) break;
+    std::size_t used = 0, d = 0;
+    try {
+      d = std::stoull(dims.substr(at), &used);
+    } catch (const std::exception&) {
+      throw Error(file + ": bad shape in .npy header: " + quote_for_message(dims));
+    }
+    if (d != 0 && total > values / d) throw Error(file + ": .npy shape " + quote_for_message(dims) + " exceeds the data");
     shape.push_back(d);
     total *= d;
-    pos += used;
+    at += used;
   }
+  if (total > values) throw Error(file + ": truncated .npy data");
   std::vector<double> data(total);
-  in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(total * sizeof(double)));
-  if (!in) throw Error(file + ": truncated .npy data");
+  std::memcpy(data.data(), all.data() + pos, total * sizeof(double));
   return data;
 }
 
