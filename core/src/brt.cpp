@@ -136,6 +136,15 @@ void BrtParams::validate(const std::string& where) const {
   if (!(index.dt > 0) || !(index.dt <= 0.05)) fail("index.dt = " + num(index.dt) + " must lie in (0, 0.05] s");
   if (static_cast<double>(index.nz()) * index.ngamma() * index.nspeed() > 5e7)
     fail("index grid too large (z x gamma x speed > 5e7 nodes); use larger steps");
+  // bounded build work: backward flight samples and forward index flight samples
+  const double back = static_cast<double>(landing.count()) * (horizon / dt + 1);
+  if (back > 2e7)
+    fail("landing samples x (horizon / dt + 1) = " + num(back) + " backward flight samples, more than 2e7; "
+         "use fewer landing samples or a larger dt");
+  const double fwd = static_cast<double>(index.ngamma()) * index.nspeed() * (1.5 * horizon / index.dt + 1);
+  if (fwd > 2e8)
+    fail("index gamma x speed x (1.5 horizon / index.dt + 1) = " + num(fwd) +
+         " forward flight samples, more than 2e8; use larger index steps or index.dt");
 }
 
 // ------------------------------------------------------------------------------ conversions
@@ -210,7 +219,9 @@ std::shared_ptr<Brt> Brt::build(const FlightModel& flight, const BrtParams& p, P
     for (int k = 0; k <= steps; ++k) {
       const ObjectState& o = traj[k];
       const double rd = o.v.x(), zd = o.v.z();
-      if (std::abs(rd) > p.max_rdot || std::abs(zd) > p.max_zdot) continue;
+      // written so NaN fails it: a backward flight with drag speeds up without bound and can
+      // overflow to inf/NaN within the horizon (the pollen filter: 61 NaN states of 70 813)
+      if (!(std::abs(rd) <= p.max_rdot && std::abs(zd) <= p.max_zdot && o.p.allFinite())) continue;
       BrtState s{o.p.x(), o.p.z(), rd, zd, std::hypot(rd, zd), std::atan2(zd, rd), k * p.dt, i};
       brt->states_.push_back(s);
     }
@@ -278,6 +289,8 @@ std::shared_ptr<Brt> Brt::build(const FlightModel& flight, const BrtParams& p, P
   brt->index_runs();
   brt->build_seconds_ =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (const std::string bad = brt->content_problem(); !bad.empty())
+    throw Error("BRT build (" + flight.alias() + "): " + bad + "; the flight model returned states the BRT cannot hold");
   return brt;
 }
 
@@ -790,12 +803,35 @@ std::shared_ptr<Brt> Brt::deserialize(const std::vector<char>& payload) {
   r.get_bytes(brt->index_.data(), ni * sizeof(Node));
   if (!r.at_end()) throw Error("BRT payload: trailing bytes");
   brt->index_runs();
-  for (const auto& s : brt->states_)
-    if (!std::isfinite(s.r) || !std::isfinite(s.z) || !std::isfinite(s.rd) || !std::isfinite(s.zd) ||
-        s.landing < 0 || s.landing >= brt->params_.landing.count())
-      throw Error("BRT payload: a state is not finite or names no landing sample");
+  if (const std::string bad = brt->content_problem(); !bad.empty()) throw Error("BRT payload: " + bad);
   brt->finalize();
   return brt;
+}
+
+std::string Brt::content_problem() const {
+  const BrtParams& p = params_;
+  const double t_max = p.horizon + p.dt;
+  for (std::size_t i = 0; i < states_.size(); ++i) {
+    const BrtState& s = states_[i];
+    const bool finite = std::isfinite(s.r) && std::isfinite(s.z) && std::isfinite(s.rd) && std::isfinite(s.zd) &&
+                        std::isfinite(s.speed) && std::isfinite(s.gamma) && std::isfinite(s.time_to_land);
+    if (!finite) return "state " + std::to_string(i) + " is not finite";
+    if (s.landing < 0 || s.landing >= p.landing.count())
+      return "state " + std::to_string(i) + " names landing sample " + std::to_string(s.landing) + " of " +
+             std::to_string(p.landing.count());
+    if (std::abs(s.rd) > p.max_rdot * (1 + 1e-12) || std::abs(s.zd) > p.max_zdot * (1 + 1e-12) ||
+        !(s.time_to_land >= 0 && s.time_to_land <= t_max) || std::abs(s.speed - std::hypot(s.rd, s.zd)) > 1e-9 * (1 + s.speed))
+      return "state " + std::to_string(i) + " is out of range (velocity beyond max_rdot/max_zdot, time outside "
+             "[0, horizon] or speed inconsistent)";
+  }
+  const double t_index = 1.5 * p.horizon + p.index.dt;
+  for (std::size_t i = 0; i < index_.size(); ++i) {
+    const Node& n = index_[i];
+    const bool none = std::isnan(n.d) && std::isnan(n.t) && n.lrd == 0 && n.lzd == 0;  // "no landing"
+    const bool landing = std::isfinite(n.d) && std::isfinite(n.lrd) && std::isfinite(n.lzd) && n.t >= 0 && n.t <= t_index;
+    if (!none && !landing) return "index node " + std::to_string(i) + " is neither a landing (finite, time in range) nor empty";
+  }
+  return {};
 }
 
 }  // namespace throwkit

@@ -1,6 +1,9 @@
 #include "throwkit/cache.hpp"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <cstdio>
 #include <cstdlib>
@@ -9,6 +12,7 @@
 #include <fstream>
 
 #include "throwkit/error.hpp"
+#include "throwkit/input_file.hpp"
 
 namespace throwkit {
 namespace fs = std::filesystem;
@@ -77,12 +81,20 @@ std::string cache_path(const std::string& dir, const std::string& kind, const st
 CacheRead cache_read(const std::string& path, const std::string& kind, std::uint32_t version,
                      const std::string& key) {
   CacheRead r;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  std::error_code ec;
+  // a writer killed mid-write (kill -9) left its path.tmp.<pid>: the next reader removes it
+  remove_stale_temporaries(fs::path(path).parent_path().string());
+  if (!fs::exists(fs::symlink_status(path, ec))) {
     r.reason = "missing";
     return r;
   }
-  std::vector<char> all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string all;
+  try {
+    all = read_input_file(path, kMaxCacheBytes, "cache file");
+  } catch (const Error& e) {
+    r.reason = e.what();  // not a regular file, too large, unreadable: a miss that says why
+    return r;
+  }
   std::size_t pos = 0;
   auto take = [&](void* dst, std::size_t n) {
     if (pos + n > all.size()) return false;
@@ -139,17 +151,46 @@ void cache_write(const std::string& path, const std::string& kind, std::uint32_t
     put64(checksum64(payload.data(), payload.size()));
     out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
     out.flush();
+    out.close();
     if (!out) {
-      out.close();
       fs::remove(tmp, ec);
-      throw Error("cache: write failed for " + tmp);
+      throw Error("cache: write failed for " + tmp + " (disk full?); the temporary file was removed");
     }
+  }
+  if (fs::is_directory(path, ec)) {
+    fs::remove(tmp, ec);
+    throw Error("cache: " + path + " is a directory, not a cache file; remove it (or set THROWKIT_CACHE_DIR "
+                "to another folder)");
   }
   fs::rename(tmp, path, ec);
   if (ec) {
+    const std::string why = ec.message();
     fs::remove(tmp, ec);
-    throw Error("cache: cannot rename " + tmp + " to " + path);
+    throw Error("cache: cannot rename " + tmp + " to " + path + ": " + why);
   }
+}
+
+int remove_stale_temporaries(const std::string& dir) {
+  int removed = 0;
+  std::error_code ec;
+  if (dir.empty()) return 0;
+  try {
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const auto k = name.rfind(".tmp.");
+    if (k == std::string::npos || k + 5 >= name.size()) continue;
+    const std::string digits = name.substr(k + 5);
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::stol(digits);
+    // ESRCH: no such process (EPERM: it exists under another user; keep its file)
+    if (pid <= 0 || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    std::error_code rm;
+    if (e.is_regular_file(rm) && fs::remove(e.path(), rm)) ++removed;
+  }
+  } catch (const fs::filesystem_error&) {
+    // the folder changed or became unreadable while listed: leave the rest for the next reader
+  }
+  return removed;
 }
 
 void ByteReader::get_bytes(void* p, std::size_t n) {

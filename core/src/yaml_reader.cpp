@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <sstream>
+
+#include "throwkit/input_file.hpp"
 
 namespace throwkit {
 namespace fs = std::filesystem;
@@ -12,16 +15,29 @@ YamlReader::YamlReader(YAML::Node node, std::string file, std::string path)
   if (node_ && !node_.IsNull() && !node_.IsMap())
     throw Error(file_ + ": " + (path_.empty() ? std::string("document") : path_) +
                 " must be a mapping of key: value");
+  if (!node_ || !node_.IsMap()) return;
+  // yaml-cpp keeps both pairs of a repeated key (a lookup finds the first): refuse it
+  std::map<std::string, int> line_of;
+  for (const auto& kv : node_) {
+    if (!kv.first.IsScalar()) continue;
+    const int line = kv.first.Mark().line + 1;
+    const auto [it, fresh] = line_of.emplace(kv.first.Scalar(), line);
+    if (!fresh)
+      throw Error(where(quote_for_message(kv.first.Scalar())) + ": duplicate key" +
+                  (line > 0 ? " (lines " + std::to_string(it->second) + " and " + std::to_string(line) + ")" : "") +
+                  "; give each key once");
+  }
 }
 
 YamlReader YamlReader::load_file(const std::string& file) {
   if (!fs::exists(file)) throw Error(file + ": file not found");
+  const std::string text = read_input_file(file, kMaxYamlBytes, "YAML");
   YAML::Node n;
   try {
-    n = YAML::LoadFile(file);
+    n = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw Error(file + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ", column " +
-                std::to_string(e.mark.column + 1) + ": " + e.msg);
+                std::to_string(e.mark.column + 1) + ": " + quote_for_message(e.msg));
   }
   return YamlReader(n, fs::absolute(file).lexically_normal().string(), "");
 }
@@ -57,15 +73,15 @@ static double to_double(const YamlReader& r, const std::string& key, const YAML:
   double v;
   if (s == ".nan" || s == ".NaN" || s == ".NAN" || s == ".inf" || s == "-.inf" || s == ".Inf" ||
       s == "-.Inf")
-    r.fail(key, "expected a finite number, got '" + s + "'");
+    r.fail(key, "expected a finite number, got " + quote_for_message(s));
   try {
     size_t used = 0;
     v = std::stod(s, &used);
     if (used != s.size()) throw std::invalid_argument(s);
   } catch (const std::exception&) {
-    r.fail(key, "expected a number, got '" + s + "'");
+    r.fail(key, "expected a number, got " + quote_for_message(s));
   }
-  if (!std::isfinite(v)) r.fail(key, "expected a finite number, got '" + s + "'");
+  if (!std::isfinite(v)) r.fail(key, "expected a finite number, got " + quote_for_message(s));
   return v;
 }
 
@@ -101,7 +117,7 @@ int YamlReader::get_int(const std::string& key, int def, int lo, int hi) const {
     v = std::stoll(n.Scalar(), &used);
     if (used != n.Scalar().size()) throw std::invalid_argument(n.Scalar());
   } catch (const std::exception&) {
-    fail(key, "expected an integer, got '" + n.Scalar() + "'");
+    fail(key, "expected an integer, got " + quote_for_message(n.Scalar()));
   }
   if (v < lo || v > hi)
     fail(key, "value " + std::to_string(v) + " is out of range; expected an integer in [" +
@@ -116,7 +132,7 @@ bool YamlReader::get_bool(const std::string& key, bool def) const {
   const std::string& s = n.Scalar();
   if (s == "true" || s == "True" || s == "yes") return true;
   if (s == "false" || s == "False" || s == "no") return false;
-  fail(key, "expected true or false, got '" + s + "'");
+  fail(key, "expected true or false, got " + quote_for_message(s));
 }
 
 std::string YamlReader::get_string(const std::string& key) const {
@@ -174,7 +190,8 @@ std::string YamlReader::get_path(const std::string& key) const {
   fs::path base = fs::path(file_).parent_path();
   fs::path full = fs::path(p).is_absolute() ? fs::path(p) : base / p;
   full = full.lexically_normal();
-  if (!fs::exists(full)) fail(key, "file not found: " + full.string() + " (paths are relative to the YAML file's folder)");
+  if (!fs::exists(full))
+    fail(key, "file not found: " + quote_for_message(full.string()) + " (paths are relative to the YAML file's folder)");
   return full.string();
 }
 
@@ -215,7 +232,7 @@ void YamlReader::finish() const {
     if (!read_.count(k)) {
       std::string list;
       for (auto& s : known) list += (list.empty() ? "" : ", ") + s;
-      fail(k, "unknown key (known keys here: " + (list.empty() ? std::string("none") : list) + ")");
+      fail(k.size() > 200 ? quote_for_message(k) : k, "unknown key (known keys here: " + (list.empty() ? std::string("none") : list) + ")");
     }
   }
 }

@@ -15,9 +15,14 @@
 //   gravity: 9.81           # m/s^2, > 0         (default: environment gravity)
 //   abs_tol: 1e-12          # integrator absolute tolerance (m, m/s), in (0, 1e-3]
 //   rel_tol: 1e-12          # integrator relative tolerance, in (0, 1e-3]
+//
+// Work is bounded: one call (propagate, sample, time_to_height) takes at most kMaxSteps
+// integrator steps, else it throws throwkit::Error naming the drag constant (a stiff system, e.g.
+// a 1e-12 kg object, needs ever smaller steps and hung the integrator).
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
+#include <string>
 #include <throwkit/error.hpp>
 #include <throwkit/flight_model.hpp>
 #include <throwkit/object_model.hpp>
@@ -29,6 +34,8 @@ namespace {
 namespace odeint = boost::numeric::odeint;
 using State = std::array<double, 6>;  // x y z vx vy vz; fixed size: no allocation per step
 using Stepper = odeint::runge_kutta_dopri5<State>;
+
+constexpr long kMaxSteps = 1000000;  // integrator steps (accepted or rejected) per call
 
 class DragFlight : public throwkit::FlightModel {
  public:
@@ -101,11 +108,29 @@ class DragFlight : public throwkit::FlightModel {
     return {d[3], d[4], d[5]};
   }
 
+  // Throws when a call has taken kMaxSteps steps (`steps`: that call's count so far).
+  void count_step(long& steps, double t_span) const {
+    if (++steps <= kMaxSteps) return;
+    throw throwkit::Error(
+        alias() + ": more than " + std::to_string(kMaxSteps) + " integration steps for a " +
+        std::to_string(std::abs(t_span)) + " s flight: the drag is too stiff to integrate (k = rho C_d A / (2 m) = " +
+        std::to_string(k_) + " 1/m with mass " + std::to_string(mass_) + " kg, C_d " + std::to_string(cd_) + ", A " +
+        std::to_string(area_) + " m^2); check the object's mass, drag_coefficient and reference_area");
+  }
+
   throwkit::ObjectState do_propagate(const throwkit::ObjectState& s, double t) const override {
     State x = pack(s);
-    const double h0 = t > 0 ? std::min(0.01, t) : std::max(-0.01, t);
-    odeint::integrate_adaptive(odeint::make_controlled(abs_tol_, rel_tol_, Stepper()), system(), x,
-                               0.0, t, h0);
+    double h = t > 0 ? std::min(0.01, t) : std::max(-0.01, t);
+    // integrate_adaptive's loop (same steps), with the step count bounded
+    auto stepper = odeint::make_controlled(abs_tol_, rel_tol_, Stepper());
+    auto sys = system();
+    double time = 0.0;
+    long steps = 0;
+    while (odeint::detail::less_with_sign(time, t, h)) {
+      if (odeint::detail::less_with_sign(t, time + h, h)) h = t - time;
+      while (stepper.try_step(sys, x, time, h) == odeint::fail) count_step(steps, t);
+      count_step(steps, t);
+    }
     return unpack(x);
   }
 
@@ -119,9 +144,13 @@ class DragFlight : public throwkit::FlightModel {
     out[0] = s;
     State x;
     auto sys = system();
+    long taken = 0;
     for (int k = 1; k <= steps; ++k) {
       const double tk = k * dt;
-      while (dt > 0 ? stepper.current_time() < tk : stepper.current_time() > tk) stepper.do_step(sys);
+      while (dt > 0 ? stepper.current_time() < tk : stepper.current_time() > tk) {
+        stepper.do_step(sys);
+        count_step(taken, steps * dt);
+      }
       stepper.calc_state(tk, x);
       out[k] = unpack(x);
     }
@@ -133,8 +162,10 @@ class DragFlight : public throwkit::FlightModel {
     auto sys = system();
     State x;
     double z_prev = s.p.z();
+    long taken = 0;
     while (stepper.current_time() < t_max) {
       stepper.do_step(sys);
+      count_step(taken, t_max);
       const double t1 = std::min(stepper.current_time(), t_max);
       stepper.calc_state(t1, x);
       // Descending crossing inside the step (the step's own points bracket it; steps are short

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "throwkit/error.hpp"
+#include "throwkit/input_file.hpp"
 
 namespace throwkit::mujoco_sim {
 
@@ -72,11 +73,7 @@ std::string num(double v) {
 }
 
 std::string read_text(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw Error("sim/mujoco: cannot read " + file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return read_input_file(file, kMaxUrdfBytes, "sim/mujoco model");
 }
 
 std::string temp_name(const std::string& stem, const std::string& ext) {

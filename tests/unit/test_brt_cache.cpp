@@ -2,8 +2,12 @@
 // rebuilt with a warning (and rewritten valid); the key changes with every input.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -115,6 +119,112 @@ TEST_F(BrtCache, ValidHeaderWithMalformedPayloadIsRebuilt) {
   std::vector<char> junk(64, '\x7f');  // checksum right, content nonsense
   cache_write(path, "brt", kBrtFormatVersion, reference->key(), junk);
   expect_rebuilt_with_warning("malformed payload");
+}
+
+// Issue 24: a payload of NaN with a recomputed (valid) checksum is refused by content and rebuilt.
+TEST_F(BrtCache, NanPayloadWithAValidChecksumIsRebuilt) {
+  build_reference();
+  std::vector<char> payload = reference->serialize();
+  // the index nodes are the payload's tail (4 floats each): fill them with NaN
+  const std::size_t tail = std::min<std::size_t>(payload.size() / 2, 16 * 64);
+  const float nan = std::nanf("");
+  for (std::size_t k = payload.size() - tail; k + 4 <= payload.size(); k += 4) std::memcpy(&payload[k], &nan, 4);
+  EXPECT_THROW(Brt::deserialize(payload), Error);
+  cache_write(path, "brt", kBrtFormatVersion, reference->key(), payload);
+  expect_rebuilt_with_warning("NaN payload");
+}
+
+// kill -9 in the middle of a write leaves path.tmp.<pid>: the next run removes it (its writer is
+// gone), and keeps the temporary file of a process that is alive (this one).
+TEST_F(BrtCache, StaleTemporaryFilesAreRemovedAtTheNextStart) {
+  build_reference();
+  pid_t dead = 0;
+  if (pid_t c = ::fork(); c == 0) {
+    ::_exit(0);
+  } else {
+    ::waitpid(c, nullptr, 0);
+    dead = c;  // reaped: no such process now
+  }
+  const std::string stale = path + ".tmp." + std::to_string(dead);
+  const std::string live = path + ".tmp." + std::to_string(::getpid()) + "x";  // not a pid suffix: kept
+  const std::string mine = cache_path(dir, "hedgehog", "k") + ".tmp." + std::to_string(::getpid());
+  for (const auto& f : {stale, live, mine}) std::ofstream(f) << std::string(1000, 'x');
+  std::shared_ptr<const Brt> b;
+  EXPECT_EQ(load(b), "");
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(mine));
+}
+
+// A cache that cannot be written (here: its folder would have to be created under a regular
+// file, which fails for root too) warns and keeps the BRT in memory; a directory where the cache
+// file should be is a clear warning naming it, and the BRT is still built.
+TEST_F(BrtCache, UnwritableCacheWarnsAndKeepsTheBrt) {
+  fs::create_directories(dir);
+  std::ofstream(dir + "/file") << "x";
+  ::testing::internal::CaptureStderr();
+  auto b = build_or_load_brt(*fx->flight, p, dir + "/file/sub", false);
+  std::string err = ::testing::internal::GetCapturedStderr();
+  ASSERT_TRUE(b);
+  EXPECT_GT(b->size(), 0u);
+  EXPECT_NE(err.find("warning"), std::string::npos) << err;
+  fs::create_directories(path);  // a directory at the cache file's path
+  ::testing::internal::CaptureStderr();
+  b = build_or_load_brt(*fx->flight, p, dir, false);
+  err = ::testing::internal::GetCapturedStderr();
+  ASSERT_TRUE(b);
+  EXPECT_NE(err.find("is a directory"), std::string::npos) << err;
+}
+
+// Issue 24: the pollen filter's drag BRT (a light, large box: backward flights speed up without
+// bound) held NaN states, so every run called its cache file corrupt and rebuilt it. Built once,
+// it is then a silent cache hit, and every state is finite and within the velocity bounds.
+TEST(BrtPollen, BuiltOnceThenLoadedFromTheCache) {
+  const std::string dir =
+      (fs::temp_directory_path() / ("throwkit_brt_pollen_" + std::to_string(::getpid()))).string();
+  fs::remove_all(dir);
+  auto fx = test::make_flight("flight/drag", "pollen_filter");
+  const BrtParams p = test::default_params(*fx);
+  ::testing::internal::CaptureStderr();
+  auto first = build_or_load_brt(*fx->flight, p, dir, false);
+  std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(err, "");
+  EXPECT_EQ(first->content_problem(), "");
+  for (const auto& s : first->states()) {
+    ASSERT_TRUE(std::isfinite(s.r) && std::isfinite(s.z) && std::isfinite(s.speed));
+    ASSERT_LE(std::abs(s.rd), p.max_rdot);
+    ASSERT_LE(std::abs(s.zd), p.max_zdot);
+  }
+  ::testing::internal::CaptureStderr();
+  auto second = build_or_load_brt(*fx->flight, p, dir, false);
+  err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(err, "") << "the second run must load the cache silently";
+  EXPECT_EQ(second->size(), first->size());
+  fs::remove_all(dir);
+}
+
+// An object of 1e-12 kg with drag: the stiff integration is an Error within seconds, not a hang.
+TEST(FlightDrag, StiffDragIsABoundedError) {
+  auto fx = test::make_flight("flight/drag", "ball", "{mass: 1.0e-12}");
+  ::alarm(60);  // watchdog: a hang fails the test instead of stalling ctest
+  const auto t0 = std::chrono::steady_clock::now();
+  ObjectState s;
+  s.v = {3.0, 0.0, 2.0};
+  for (int call = 0; call < 3; ++call) {
+    try {
+      if (call == 0) fx->flight->propagate(s, 1.0);
+      if (call == 1) fx->flight->time_to_height(s, -0.5, 5.0);
+      if (call == 2) {
+        std::vector<ObjectState> out;
+        fx->flight->sample(s, 0.01, 100, out);
+      }
+      ADD_FAILURE() << "call " << call << ": no error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("integration steps"), std::string::npos) << e.what();
+    }
+  }
+  ::alarm(0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
 }
 
 TEST(BrtCacheKey, ChangesWithEveryInput) {

@@ -109,3 +109,36 @@ TEST(ObjectModel, Errors) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/object.yaml"), std::string::npos);
   }
 }
+
+// Issue 24: absurd values are refused with the bound in the message (a 100 s release delay, a
+// 1e9 m object, a 1e6 kg object), and a key given twice is refused (yaml-cpp keeps both pairs; a
+// lookup silently took the first).
+TEST(ObjectModel, AbsurdValuesAndDuplicateKeys) {
+  auto with = [](const std::string& from, const std::string& to) {
+    std::string s = kGood;
+    s.replace(s.find(from), from.size(), to);
+    return s;
+  };
+  expect_error(with("nominal: 0.09, min: 0.04, max: 0.14", "nominal: 50, min: 0.04, max: 100"),
+               {"release_delay.max", "100", "2"});
+  expect_error(with("size: [0.1, 0.2, 0.3]", "size: [0.1, 1e9, 0.3]"), {"size[1]", "1000000000", "5 m"});
+  expect_error("shape: sphere\nmass: 0.1\nsize: 1e9\ndrag_coefficient: 0.47\nreference_area: 0.02\n",
+               {"size", "5 m"});
+  expect_error(with("mass: 0.1", "mass: 1e6"), {"mass", "1000 kg"});
+  expect_error(with("mass: 0.1", "mass: 1e-12"), {"mass", "1e-06"});
+  expect_error(with("mass: 0.1\n", "mass: 0.1\nmass: 0.5\n"), {"mass", "duplicate key", "lines 2 and 3"});
+  expect_error(with("rpy: [0, 0, 0]}", "rpy: [0, 0, 0], rpy: [1, 0, 0]}"), {"grasp", "rpy", "duplicate key"});
+  // a 50 000-character scalar is quoted only in part
+  const std::string huge(50000, '7');
+  const fs::path f = fs::temp_directory_path() / ("throwkit_obj_huge_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(f) << with("mass: 0.1", "mass: x" + huge);
+  try {
+    load_object_model(f.string());
+    ADD_FAILURE() << "no error for a 50 000-character mass";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_LT(msg.size(), 600u) << msg.substr(0, 600);
+    EXPECT_NE(msg.find("50001 characters"), std::string::npos) << msg.substr(0, 600);
+  }
+  fs::remove(f);
+}

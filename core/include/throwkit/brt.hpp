@@ -233,6 +233,11 @@ class Brt {
   std::vector<char> serialize() const;
   /// Throws throwkit::Error on a malformed payload.
   static std::shared_ptr<Brt> deserialize(const std::vector<char>& payload);
+  /// What makes the contents invalid, "" when valid: a state or index node that is not finite or
+  /// out of range (velocity beyond max_rdot/max_zdot, time outside the horizon, landing sample
+  /// that does not exist). Checked after build() and by deserialize() (a payload with a valid
+  /// checksum may still hold NaN).
+  std::string content_problem() const;
 
  private:
   friend std::shared_ptr<const Brt> build_or_load_brt(const FlightModel&, const BrtParams&,

@@ -8,8 +8,10 @@
 #include <fstream>
 #include <map>
 #include <random>
+#include <sstream>
 
 #include "throwkit/error.hpp"
+#include "throwkit/input_file.hpp"
 #include "throwkit_pneumatic/launch_model.hpp"
 
 namespace throwkit {
@@ -36,8 +38,7 @@ std::vector<std::string> split_csv(const std::string& line) {
 }  // namespace
 
 std::vector<ThrowLogRow> read_throw_log(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw Error("throw log " + file + ": cannot open (check the path; --log expects a CSV file)");
+  std::istringstream in(read_input_file(file, kMaxTableBytes, "throw log (CSV)"));
   const std::vector<std::string> required = {"object", "pressure_bar", "valve_ms", "tool_height_m",
                                              "tool_pitch_deg"};
   std::map<std::string, int> col;
