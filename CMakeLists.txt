@@ -73,3 +73,4 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/throwkitConfig.cmake
               cmake/ThrowkitPlugin.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/throwkit)
 install(DIRECTORY robots objects configs DESTINATION ${THROWKIT_DATA_INSTALL_DIR})
+include(cmake/Sanitizers.cmake)

@@ -1,0 +1,50 @@
+# THROWKIT_SANITIZE: build every target of the project with sanitizers (issue 24).
+#   -DTHROWKIT_SANITIZE=address,undefined   ASan + UBSan (memory errors, UB)
+#   -DTHROWKIT_SANITIZE=thread              TSan (the threaded hedgehog build, the server)
+# Empty (default): no sanitizer. Included at the very end of the top-level CMakeLists.txt, so the
+# options are added to every target already defined (libraries, plugins, tests, benches) rather
+# than through the directory flags. scripts/sanitize.sh configures build-asan / build-tsan with it
+# and runs the tests.
+set(THROWKIT_SANITIZE "" CACHE STRING "Sanitizers for every target: address,undefined | thread | empty")
+
+if(THROWKIT_SANITIZE)
+  string(REPLACE " " "" _tk_san "${THROWKIT_SANITIZE}")
+  if(_tk_san MATCHES "thread" AND _tk_san MATCHES "address")
+    message(FATAL_ERROR "THROWKIT_SANITIZE: thread cannot be combined with address (use two build folders)")
+  endif()
+  string(REPLACE "," ";" _tk_list "${_tk_san}")
+  foreach(s IN LISTS _tk_list)
+    if(NOT s MATCHES "^(address|undefined|thread|leak)$")
+      message(FATAL_ERROR "THROWKIT_SANITIZE: unknown sanitizer '${s}' (expected address, undefined, thread, leak)")
+    endif()
+  endforeach()
+  set(_tk_flags -fsanitize=${_tk_san} -fno-omit-frame-pointer -g)
+  if(_tk_san MATCHES "undefined")
+    list(APPEND _tk_flags -fno-sanitize-recover=undefined)
+  endif()
+
+  # every buildsystem target of this directory and its subdirectories
+  function(_throwkit_collect_targets dir out)
+    get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+    get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+    foreach(sub IN LISTS subdirs)
+      _throwkit_collect_targets(${sub} sub_targets)
+      list(APPEND targets ${sub_targets})
+    endforeach()
+    set(${out} ${targets} PARENT_SCOPE)
+  endfunction()
+  _throwkit_collect_targets(${CMAKE_CURRENT_SOURCE_DIR} _tk_targets)
+
+  set(_tk_count 0)
+  foreach(t IN LISTS _tk_targets)
+    get_target_property(type ${t} TYPE)
+    if(type MATCHES "^(EXECUTABLE|SHARED_LIBRARY|MODULE_LIBRARY|STATIC_LIBRARY|OBJECT_LIBRARY)$")
+      set_property(TARGET ${t} APPEND PROPERTY COMPILE_OPTIONS ${_tk_flags})
+      if(NOT type MATCHES "^(STATIC_LIBRARY|OBJECT_LIBRARY)$")
+        set_property(TARGET ${t} APPEND PROPERTY LINK_OPTIONS -fsanitize=${_tk_san})
+      endif()
+      math(EXPR _tk_count "${_tk_count} + 1")
+    endif()
+  endforeach()
+  message(STATUS "THROWKIT_SANITIZE=${_tk_san}: ${_tk_count} targets built with ${_tk_flags}")
+endif()
