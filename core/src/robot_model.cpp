@@ -12,6 +12,8 @@
 
 #include <urdf_parser/urdf_parser.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -63,6 +65,21 @@ Eigen::Isometry3d checked_iso(const urdf::Pose& p, const std::string& what) {
     throw Error(what + " <origin>: xyz (" + fmt(xyz.x()) + ", " + fmt(xyz.y()) + ", " + fmt(xyz.z()) +
                 ") m is beyond the " + fmt(kMaxUrdfLength) + " m a robot model may span");
   return to_iso(p);
+}
+
+// A rigid body's inertia about its centre of mass is physical when its principal moments are
+// >= 0 and each is at most the sum of the other two (triangle inequality), and a massless body
+// has none. Tolerance: 1e-3 of the trace (URDFs round their values).
+void check_physical_inertia(double mass, const Eigen::Matrix3d& I, const std::string& w) {
+  const Eigen::Vector3d e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
+  const double tol = 1e-3 * std::abs(I.trace()) + 1e-12;
+  const std::string moments = "principal moments (" + fmt(e[0]) + ", " + fmt(e[1]) + ", " + fmt(e[2]) + ") kg m^2";
+  if (mass == 0 && I.cwiseAbs().maxCoeff() > 1e-12)
+    throw Error(w + ": mass 0 with a non-zero inertia (" + moments + "); a massless link has no inertia");
+  if (e.minCoeff() < -tol) throw Error(w + ": inertia is not positive semi-definite: " + moments);
+  if (e[0] + e[1] < e[2] - tol)  // ascending: the largest is e[2]
+    throw Error(w + ": inertia breaks the triangle inequality (" + moments +
+                "; each moment must be at most the sum of the other two)");
 }
 
 // A URDF length (m) checked: positive, finite and at most kMaxUrdfLength.
@@ -177,6 +194,7 @@ class ChainWalk {
     const double i_max = kMaxUrdfMass * kMaxUrdfLength * kMaxUrdfLength;
     if (I.cwiseAbs().maxCoeff() > i_max)
       throw Error(w + ": inertia values must be at most " + fmt(i_max) + " kg m^2 (mass bound x length bound squared)");
+    check_physical_inertia(in.mass, I, w);
     const Eigen::Isometry3d Ti = li.T * checked_iso(in.origin, w);
     MassPart mp;
     mp.m = in.mass;

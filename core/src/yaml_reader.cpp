@@ -23,7 +23,8 @@ YamlReader::YamlReader(YAML::Node node, std::string file, std::string path)
     const int line = kv.first.Mark().line + 1;
     const auto [it, fresh] = line_of.emplace(kv.first.Scalar(), line);
     if (!fresh)
-      throw Error(where(quote_for_message(kv.first.Scalar())) + ": duplicate key" +
+      throw Error(where(kv.first.Scalar().size() > 200 ? quote_for_message(kv.first.Scalar()) : kv.first.Scalar()) +
+                  ": duplicate key" +
                   (line > 0 ? " (lines " + std::to_string(it->second) + " and " + std::to_string(line) + ")" : "") +
                   "; give each key once");
   }

@@ -35,7 +35,7 @@ namespace odeint = boost::numeric::odeint;
 using State = std::array<double, 6>;  // x y z vx vy vz; fixed size: no allocation per step
 using Stepper = odeint::runge_kutta_dopri5<State>;
 
-constexpr long kMaxSteps = 1000000;  // integrator steps (accepted or rejected) per call
+constexpr long kMaxSteps = 100000;  // integrator steps (accepted or rejected) per call; a smooth 1 s flight takes ~10^2-10^3
 
 class DragFlight : public throwkit::FlightModel {
  public:

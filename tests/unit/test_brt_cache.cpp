@@ -203,7 +203,8 @@ TEST(BrtPollen, BuiltOnceThenLoadedFromTheCache) {
   fs::remove_all(dir);
 }
 
-// An object of 1e-12 kg with drag: the stiff integration is an Error within seconds, not a hang.
+// An object of 1e-12 kg with drag (k = 8e8 1/m): integrating it backwards, and building its BRT,
+// is an Error within seconds, not a hang.
 TEST(FlightDrag, StiffDragIsABoundedError) {
   auto fx = test::make_flight("flight/drag", "ball", "{mass: 1.0e-12}");
   ::alarm(60);  // watchdog: a hang fails the test instead of stalling ctest
@@ -212,12 +213,14 @@ TEST(FlightDrag, StiffDragIsABoundedError) {
   s.v = {3.0, 0.0, 2.0};
   for (int call = 0; call < 3; ++call) {
     try {
-      if (call == 0) fx->flight->propagate(s, 1.0);
-      if (call == 1) fx->flight->time_to_height(s, -0.5, 5.0);
-      if (call == 2) {
+      // backwards (as the BRT builder integrates): the speed blows up within ~1e-9 s and the
+      // adaptive steps shrink without end
+      if (call == 0) fx->flight->propagate(s, -1.0);
+      if (call == 1) {
         std::vector<ObjectState> out;
-        fx->flight->sample(s, 0.01, 100, out);
+        fx->flight->sample(s, -0.01, 100, out);
       }
+      if (call == 2) Brt::build(*fx->flight, test::default_params(*fx));
       ADD_FAILURE() << "call " << call << ": no error";
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find("integration steps"), std::string::npos) << e.what();

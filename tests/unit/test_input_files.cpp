@@ -162,7 +162,7 @@ TEST(InputFile, DuplicateYamlKeysAreRefused) {
   YamlReader root = YamlReader::load_file(f);
   expect_error_within(3, [&] { root.child("b"); }, {f, "b.c", "duplicate key", "lines 3 and 4"});
   const std::string g = t.write("dup_top.yaml", "a: 1\na: 2\n");
-  expect_error_within(3, [&] { YamlReader::load_file(g); }, {g, "'a'", "duplicate key", "lines 1 and 2"});
+  expect_error_within(3, [&] { YamlReader::load_file(g); }, {g, ": a: duplicate key", "lines 1 and 2"});
   // a config with a repeated top-level key
   const std::string cfg = t.write("dup_cfg.yaml", "robot: {urdf: a.urdf}\nrobot: {urdf: b.urdf}\n");
   expect_error_within(3, [&] { load_config(cfg); }, {cfg, "robot", "duplicate key"});

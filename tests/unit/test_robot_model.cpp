@@ -400,6 +400,14 @@ TEST(RobotModelErrors, AbsurdUrdfValues) {
   const std::string com = with("com.urdf", "<origin xyz=\"-0.041018 -0.00014 0.049974\" rpy=\"0 0 0\"/>",
                                "<origin xyz=\"1e300 -0.00014 0.049974\" rpy=\"0 0 0\"/>");
   expect_error(com, panda_limits(), {com, "panda_link0", "inertial", "1000 m"});
+  // physically impossible inertias (link 0: ixx 0.00315, iyy 0.00388, izz 0.004285)
+  const std::string inertia0 = "<inertia ixx=\"0.00315\"";
+  const std::string neg = with("neg.urdf", inertia0, "<inertia ixx=\"-0.1\"");
+  expect_error(neg, panda_limits(), {neg, "panda_link0", "positive semi-definite"});
+  const std::string tri = with("tri.urdf", inertia0, "<inertia ixx=\"0.1\"");
+  expect_error(tri, panda_limits(), {tri, "panda_link0", "triangle inequality"});
+  const std::string massless = with("massless.urdf", "<mass value=\"0.629769\"/>", "<mass value=\"0\"/>");
+  expect_error(massless, panda_limits(), {massless, "panda_link0", "mass 0"});
 }
 
 TEST(RobotModelErrors, BadLimitsYaml) {
