@@ -16,12 +16,14 @@
 //   abs_tol: 1e-12          # integrator absolute tolerance (m, m/s), in (0, 1e-3]
 //   rel_tol: 1e-12          # integrator relative tolerance, in (0, 1e-3]
 //
-// Work is bounded: one call (propagate, sample, time_to_height) takes at most kMaxSteps
-// integrator steps, else it throws throwkit::Error naming the drag constant (a stiff system, e.g.
-// a 1e-12 kg object, needs ever smaller steps and hung the integrator).
+// Work is bounded: a drag constant k above 1000 1/m (terminal speed below 0.1 m/s, e.g. a 1e-12 kg
+// object: k = 8e8 1/m, whose BRT took hours) is refused at configure; one call (propagate,
+// sample, time_to_height) takes at most kMaxSteps integrator steps, else it throws
+// throwkit::Error naming the drag constant.
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <throwkit/error.hpp>
 #include <throwkit/flight_model.hpp>
@@ -35,6 +37,7 @@ namespace odeint = boost::numeric::odeint;
 using State = std::array<double, 6>;  // x y z vx vy vz; fixed size: no allocation per step
 using Stepper = odeint::runge_kutta_dopri5<State>;
 
+constexpr double kMaxDrag = 1000.0;  // 1/m: largest drag constant k accepted
 constexpr long kMaxSteps = 100000;  // integrator steps (accepted or rejected) per call; a smooth 1 s flight takes ~10^2-10^3
 
 class DragFlight : public throwkit::FlightModel {
@@ -70,6 +73,19 @@ class DragFlight : public throwkit::FlightModel {
     rel_tol_ = params.get_double_in("rel_tol", 1e-12, 1e-16, 1e-3);
     params.finish();
     k_ = rho_ * cd_ * area_ / (2.0 * mass_);
+    // An explicit integrator needs steps of about 1 / (k |v|): a flight of T s at v m/s takes
+    // ~k v T steps. Above kMaxDrag (terminal speed sqrt(g / k) below ~0.1 m/s: a feather, not a
+    // throwable object) the BRT's thousands of flights would take hours; refuse it here.
+    auto num = [](double v) {
+      std::ostringstream os;
+      os << v;
+      return os.str();
+    };
+    if (k_ > kMaxDrag)
+      params.fail("mass", "the drag constant k = rho C_d A / (2 m) = " + num(k_) + " 1/m (mass " + num(mass_) +
+                              " kg) is above " + num(kMaxDrag) + " 1/m: terminal speed " + num(std::sqrt(g_ / k_)) +
+                              " m/s; such an object cannot be thrown, and integrating its flight would take about k |v| t "
+                              "steps (check mass, drag_coefficient, reference_area)");
   }
 
   throwkit::FlightCapabilities capabilities() const override {

@@ -203,25 +203,27 @@ TEST(BrtPollen, BuiltOnceThenLoadedFromTheCache) {
   fs::remove_all(dir);
 }
 
-// An object of 1e-12 kg with drag (k = 8e8 1/m): integrating it backwards, and building its BRT,
-// is an Error within seconds, not a hang.
+// An object of 1e-12 kg with drag (k = 8e8 1/m): its flights need ~k |v| t integrator steps
+// (the BRT took minutes to hours); the drag model refuses it when configured, naming the limit,
+// and a drag constant just under the limit still integrates within the per-call step bound.
 TEST(FlightDrag, StiffDragIsABoundedError) {
-  auto fx = test::make_flight("flight/drag", "ball", "{mass: 1.0e-12}");
-  ::alarm(60);  // watchdog: a hang fails the test instead of stalling ctest
   const auto t0 = std::chrono::steady_clock::now();
+  try {
+    test::make_flight("flight/drag", "ball", "{mass: 1.0e-12}");
+    ADD_FAILURE() << "no error for a 1e-12 kg object";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("1000"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("mass"), std::string::npos) << e.what();
+  }
+  // k = 1.204 * 0.47 * 2.827e-3 / (2 m) = 990 1/m at m = 8.08e-7 kg: accepted, a 1 s flight at
+  // 3 m/s integrates (forwards and backwards) or fails with the step bound, never hangs
+  auto fx = test::make_flight("flight/drag", "ball", "{mass: 8.08e-7}");
+  ::alarm(60);  // watchdog: a hang fails the test instead of stalling ctest
   ObjectState s;
   s.v = {3.0, 0.0, 2.0};
-  for (int call = 0; call < 3; ++call) {
+  for (double t : {1.0, -1.0}) {
     try {
-      // backwards (as the BRT builder integrates): the speed blows up within ~1e-9 s and the
-      // adaptive steps shrink without end
-      if (call == 0) fx->flight->propagate(s, -1.0);
-      if (call == 1) {
-        std::vector<ObjectState> out;
-        fx->flight->sample(s, -0.01, 100, out);
-      }
-      if (call == 2) Brt::build(*fx->flight, test::default_params(*fx));
-      ADD_FAILURE() << "call " << call << ": no error";
+      fx->flight->propagate(s, t);
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find("integration steps"), std::string::npos) << e.what();
     }

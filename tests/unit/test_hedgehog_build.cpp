@@ -3,6 +3,8 @@
 // set, thread determinism, serialisation and the cache.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -189,6 +191,23 @@ TEST(HedgehogBuild, ModelErrorsReachTheCallerFromEveryThread) {
       EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
     }
   }
+}
+
+// Issue 24: a cache that cannot be written (its folder would have to be created under a regular
+// file, which fails for root too) was fatal for the hedgehog after the whole build; it is a
+// warning and the hedgehog is kept in memory, as for the BRT.
+TEST(HedgehogBuild, UnwritableCacheWarnsAndKeepsTheHedgehog) {
+  const std::string dir = std::filesystem::temp_directory_path() / ("throwkit_hh_ro_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/file") << "x";
+  ::testing::internal::CaptureStderr();
+  std::shared_ptr<const Hedgehog> hh;
+  EXPECT_NO_THROW(hh = build_or_load_hedgehog(panda(), small_params(false), dir + "/file/sub", false));
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  ASSERT_TRUE(hh);
+  EXPECT_GT(hh->filled(), 0);
+  EXPECT_NE(err.find("warning"), std::string::npos) << err;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(HedgehogBuild, RejectsBadParameters) {
