@@ -98,3 +98,4 @@ set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
   "cmake (>= 3.25), g++, libeigen3-dev, libyaml-cpp-dev, liburdfdom-dev, libignition-plugin-dev, nlohmann-json3-dev")
 set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)  # fast; the package test builds it
 include(CPack)
+include(cmake/Sanitizers.cmake)

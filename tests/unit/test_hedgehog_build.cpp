@@ -3,6 +3,8 @@
 // set, thread determinism, serialisation and the cache.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -160,6 +162,51 @@ TEST(HedgehogBuild, SerialisationAndCache) {
   }
   auto third = build_or_load_hedgehog(panda(), P, dir, false);
   EXPECT_FALSE(third->stats().from_cache);
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 24: a model whose numbers overflow the build (a joint origin of 1e300, which the URDF
+// loader now refuses, given here directly) is an Error from build(), not std::length_error
+// escaping a worker thread (abort); a failure inside the sampling threads (non-finite joint
+// limits: every sample's tool position is NaN) reaches the caller as the worker's Error, with
+// several threads.
+TEST(HedgehogBuild, ModelErrorsReachTheCallerFromEveryThread) {
+  HedgehogParams P = small_params(false);
+  RobotModel huge = panda();
+  huge.bodies[0].parent_to_joint.translation().z() = 1e300;
+  try {
+    Hedgehog::build(huge, P);
+    ADD_FAILURE() << "no error for a 1e300 m joint origin";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("reach"), std::string::npos) << e.what();
+  }
+  RobotModel nan_limits = panda();
+  nan_limits.limits.q_max[1] = std::nan("");
+  for (int threads : {1, 2, 4}) {
+    P.threads = threads;
+    try {
+      Hedgehog::build(nan_limits, P);
+      ADD_FAILURE() << "no error for NaN joint limits, threads " << threads;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// Issue 24: a cache that cannot be written (its folder would have to be created under a regular
+// file, which fails for root too) was fatal for the hedgehog after the whole build; it is a
+// warning and the hedgehog is kept in memory, as for the BRT.
+TEST(HedgehogBuild, UnwritableCacheWarnsAndKeepsTheHedgehog) {
+  const std::string dir = std::filesystem::temp_directory_path() / ("throwkit_hh_ro_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/file") << "x";
+  ::testing::internal::CaptureStderr();
+  std::shared_ptr<const Hedgehog> hh;
+  EXPECT_NO_THROW(hh = build_or_load_hedgehog(panda(), small_params(false), dir + "/file/sub", false));
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  ASSERT_TRUE(hh);
+  EXPECT_GT(hh->filled(), 0);
+  EXPECT_NE(err.find("warning"), std::string::npos) << err;
   std::filesystem::remove_all(dir);
 }
 
