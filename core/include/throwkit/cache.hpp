@@ -43,13 +43,13 @@ std::string cache_path(const std::string& dir, const std::string& kind, const st
 /// key, truncated or corrupt. Removes the folder's stale temporaries first.
 CacheRead cache_read(const std::string& path, const std::string& kind, std::uint32_t version,
                      const std::string& key);
-/// Creates the folder if needed; writes path.tmp.<pid> and renames it over path. Throws
+/// Creates the folder if needed; writes path.tmp.`<pid>` and renames it over path. Throws
 /// throwkit::Error (the temporary file removed) when the folder cannot be created, the write
 /// fails (disk full), path is a directory or the rename fails.
 void cache_write(const std::string& path, const std::string& kind, std::uint32_t version,
                  const std::string& key, const std::vector<char>& payload);
 
-/// Removes `dir`'s temporary files (*.tmp.<pid>) whose writer process no longer exists (killed
+/// Removes `dir`'s temporary files (*.tmp.`<pid>`) whose writer process no longer exists (killed
 /// mid-write); returns how many. Files of live processes are kept.
 int remove_stale_temporaries(const std::string& dir);
 
