@@ -46,8 +46,8 @@ CommandRegistration reg_bench(80, [](CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
   auto* cmd = bench->add_subcommand("plan", "Plan latency, exhaustive ratio, replanning rate and feasible share");
   cmd->add_option("--config", a->config, "Config YAML; a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->capture_default_str();
-  cmd->add_option("--targets", a->targets, "Random targets in the experiment range")->capture_default_str();
-  cmd->add_option("--replan-steps", a->replan_steps, "Steps of the moving-box replanning run")->capture_default_str();
+  cmd->add_option("--targets", a->targets, "Random targets in the experiment range")->capture_default_str()->check(CLI::Range(1, 1000000));
+  cmd->add_option("--replan-steps", a->replan_steps, "Steps of the moving-box replanning run")->capture_default_str()->check(CLI::Range(1, 1000000));
   cmd->add_option("--seed", a->seed, "Random seed")->capture_default_str();
   cmd->add_flag("--json", a->json, "Print JSON");
   cmd->callback([a] {

@@ -144,9 +144,9 @@ const CommandRegistration reg(60, [](CLI::App& app) {
   s->add_option("--rows", so->s.rows_per_object, "Rows per object (default 120)")->check(CLI::Range(1, 1000000));
   s->add_option("--seed", so->s.seed, "Random seed (default 7)");
   s->add_option("--speed-noise", so->s.speed_noise, "Exit speed noise std (m/s, default 0.05)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_in(0.0, 100.0));
   s->add_option("--distance-noise", so->s.distance_noise, "Distance noise std (m, default 0.03)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_in(0.0, 100.0));
   s->callback([so] { run_synth(*so); });
 });
 

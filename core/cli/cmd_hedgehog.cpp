@@ -241,7 +241,7 @@ CommandRegistration reg(40, [](CLI::App& app) {
   CLI::App* build = get_or_add_subcommand(app, "build", "Build offline data (BRT, hedgehog)");
   CLI::App* b = build->add_subcommand("hedgehog", "Build or load the Velocity Hedgehog of a config");
   b->add_option("--config", opts->config, "config YAML; a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->required();
-  b->add_option("--samples", opts->samples, "joint configurations to sample (default: config, 1e6)");
+  b->add_option("--samples", opts->samples, "joint configurations to sample (default: config, 1e6)")->check(CLI::Range(1, 2000000000));
   b->add_flag("--json", opts->json, "print JSON: samples, cells, filled, seconds");
   b->add_flag("--no-progress", opts->no_progress, "no progress bar");
   b->add_flag("--rebuild", opts->rebuild, "ignore the cache (build, do not read or write it)");
@@ -254,7 +254,7 @@ CommandRegistration reg(40, [](CLI::App& app) {
   e->add_option("--config", opts->config, "config YAML; a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->required();
   e->add_option("--format", opts->format, "json or csv");
   e->add_option("--output", opts->output, "file (default: stdout)");
-  e->add_option("--samples", opts->samples, "joint configurations to sample (default: config)");
+  e->add_option("--samples", opts->samples, "joint configurations to sample (default: config)")->check(CLI::Range(1, 2000000000));
   e->add_flag("--no-progress", opts->no_progress, "no progress bar");
   e->add_flag("--no-cap", opts->no_cap, "without the Cartesian speed cap");
   e->callback([opts] { run_export(*opts); });
@@ -262,7 +262,7 @@ CommandRegistration reg(40, [](CLI::App& app) {
   p->add_option("--config", opts->config, "config YAML; a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->required();
   p->add_option("--z", opts->z, "height level (m), default 0.5");
   p->add_option("--output", opts->output, "SVG file")->required();
-  p->add_option("--samples", opts->samples, "joint configurations to sample (default: config)");
+  p->add_option("--samples", opts->samples, "joint configurations to sample (default: config)")->check(CLI::Range(1, 2000000000));
   p->add_flag("--no-progress", opts->no_progress, "no progress bar");
   p->add_flag("--no-cap", opts->no_cap, "without the Cartesian speed cap");
   p->callback([opts] { run_plot(*opts); });

@@ -12,6 +12,7 @@
 
 #include "command.hpp"
 #include "throwkit/config.hpp"
+#include "throwkit/input_file.hpp"
 #include "throwkit/plan_json.hpp"
 #include "throwkit/planner.hpp"
 
@@ -47,8 +48,8 @@ void write_file(const std::string& file, const std::string& text) {
 /// Targets file: one target per line, x, y, z in m (arm base frame) separated by commas and/or
 /// spaces; '#' starts a comment; blank lines are skipped. Errors name the file and line.
 std::vector<Eigen::Vector3d> read_targets(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw Error(file + ": cannot open the targets file");
+  // regular files only, bounded (a directory, FIFO or /dev/zero is an error naming the file)
+  std::istringstream in(read_input_file(file, kMaxTableBytes, "targets"));
   std::vector<Eigen::Vector3d> out;
   std::string line;
   for (int ln = 1; std::getline(in, line); ++ln) {
@@ -124,12 +125,12 @@ CommandRegistration reg_plan(40, [](CLI::App& app) {
   auto a = std::make_shared<PlanArgs>();
   auto* cmd = app.add_subcommand("plan", "Plan a verified throw into the target box");
   cmd->add_option("--config", a->config, "Config YAML; a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->capture_default_str();
-  cmd->add_option("--target", a->target, "Centre of the box opening x,y,z in the robot base frame (m); default: the config's target_box.default_target");
+  cmd->add_option("--target", a->target, "Centre of the box opening x,y,z in the robot base frame (m); default: the config's target_box.default_target")->check(non_empty());
   cmd->add_option("--targets", a->targets,
                   "Plan a batch: a file with one target x, y, z (m) per line ('#' comments); prints one plan JSON "
                   "line per target (or a JSON array to --out) and a summary on stderr; exit 0 all feasible, 2 some "
                   "infeasible");
-  cmd->add_option("--state", a->state, "Current joint positions q1,...,qn (rad); default: config start_q or the limits' midpoint");
+  cmd->add_option("--state", a->state, "Current joint positions q1,...,qn (rad); default: config start_q or the limits' midpoint")->check(non_empty());
   cmd->add_flag("--json", a->json, "Print the plan as JSON");
   cmd->add_option("--out", a->out, "Write the plan JSON to this file");
   cmd->add_option("--csv", a->csv, "Write the sampled joint trajectory as CSV");

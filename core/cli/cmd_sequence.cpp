@@ -27,7 +27,7 @@ CommandRegistration reg_sequence(45, [](CLI::App& app) {
   cmd->add_flag("--json", a->json, "Print the sequence as JSON");
   cmd->add_option("--out", a->out, "Write the sequence JSON to this file");
   cmd->add_option("--dt", a->dt, "Also sample every step's trajectory every dt seconds in the JSON (0: waypoints only)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(zero_or_in(1e-4, 1.0));
   cmd->callback([a] {
     Config cfg = load_config(a->config);
     auto setup = make_setup(cfg, SetupOptions{.progress = !a->json});

@@ -26,8 +26,8 @@ CommandRegistration reg_simulate(45, [](CLI::App& app) {
   auto a = std::make_shared<SimulateArgs>();
   auto* cmd = app.add_subcommand("simulate", "Plan a throw and execute it in the simulator over seeded trials");
   cmd->add_option("--config", a->config, "Config YAML; a path not found from the working directory is looked up in the installed <prefix>/share/throwkit (and its configs/)")->capture_default_str();
-  cmd->add_option("--target", a->target, "Centre of the box opening x,y,z in the robot base frame (m); default: the config's target_box.default_target");
-  cmd->add_option("--state", a->state, "Current joint positions q1,...,qn (rad); default: config start_q or the limits' midpoint");
+  cmd->add_option("--target", a->target, "Centre of the box opening x,y,z in the robot base frame (m); default: the config's target_box.default_target")->check(non_empty());
+  cmd->add_option("--state", a->state, "Current joint positions q1,...,qn (rad); default: config start_q or the limits' midpoint")->check(non_empty());
   cmd->add_option("--trials", a->trials, "Number of trials")->capture_default_str()->check(CLI::Range(1, 1000000));
   cmd->add_option("--seed", a->seed, "Seed of the perturbations")->capture_default_str();
   cmd->add_flag("--nominal", a->nominal, "No perturbations (every trial is the nominal one)");

@@ -101,7 +101,7 @@ const CommandRegistration reg(40, [](CLI::App& app) {
   c->add_option("--to-velocity", o->to_velocity, "target joint velocities (default 0)");
   c->add_option("--generator", o->generator, "trajectory plugin alias (default: the config's)");
   c->add_flag("--no-braking", o->no_braking, "no braking tail after the target");
-  c->add_option("--dt", o->dt, "sampling step of the output (s)");
+  c->add_option("--dt", o->dt, "sampling step of the output (s)")->check(finite_in(1e-4, 10.0));
   c->add_flag("--json", o->json, "print the samples as JSON");
   c->callback([o]() { run(*o); });
 });

@@ -34,6 +34,14 @@ Eigen::Vector3d target_or_default(const std::string& text, const Config& config)
 /// --state "q1,...,qn" as a vector (empty text: empty vector, i.e. the planner's default start).
 Eigen::VectorXd parse_state(const std::string& text);
 
+/// CLI11 check: a finite number in [lo, hi], the option and the range in the message (CLI::Range
+/// and CLI::NonNegativeNumber let NaN through).
+CLI::Validator finite_in(double lo, double hi);
+/// CLI11 check: a step that is 0 (meaning "off") or in [lo, hi].
+CLI::Validator zero_or_in(double lo, double hi);
+/// CLI11 check: a non-empty value (an empty --target would otherwise read as "not given").
+CLI::Validator non_empty();
+
 inline void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }
 
 }  // namespace throwkit::cli

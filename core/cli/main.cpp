@@ -1,5 +1,7 @@
 // throwkit: command-line entry point. Subcommands live in cmd_*.cpp.
 #include <algorithm>
+#include <cmath>
+#include <sstream>
 #include <vector>
 
 #include "command.hpp"
@@ -47,6 +49,52 @@ Eigen::Vector3d target_or_default(const std::string& text, const Config& config)
   throw Error("no --target given and " + config.file + " has no target_box.default_target");
 }
 
+namespace {
+std::string fmt_bound(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+bool parse_number(const std::string& s, double& v) {
+  try {
+    size_t used = 0;
+    v = std::stod(s, &used);
+    return used == s.size();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+}  // namespace
+
+CLI::Validator finite_in(double lo, double hi) {
+  const std::string range = "[" + fmt_bound(lo) + ", " + fmt_bound(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, range](std::string& s) -> std::string {
+        double v = 0;
+        if (!parse_number(s, v)) return "'" + s.substr(0, 200) + "' is not a number";
+        if (!std::isfinite(v) || v < lo || v > hi) return "'" + s.substr(0, 200) + "' is outside " + range;
+        return {};
+      },
+      "FINITE in " + range);
+}
+
+CLI::Validator zero_or_in(double lo, double hi) {
+  const std::string range = "0 or [" + fmt_bound(lo) + ", " + fmt_bound(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, range](std::string& s) -> std::string {
+        double v = 0;
+        if (!parse_number(s, v)) return "'" + s.substr(0, 200) + "' is not a number";
+        if (!(v == 0 || (std::isfinite(v) && v >= lo && v <= hi))) return "'" + s.substr(0, 200) + "' is not " + range;
+        return {};
+      },
+      range);
+}
+
+CLI::Validator non_empty() {
+  return CLI::Validator([](std::string& s) -> std::string { return s.empty() ? "an empty value is not allowed" : ""; },
+                        "NON-EMPTY");
+}
+
 Eigen::VectorXd parse_state(const std::string& text) {
   if (text.empty()) return {};
   auto s = parse_list(text, "--state");
@@ -62,13 +110,14 @@ int main(int argc, char** argv) {
   auto regs = registry();
   std::stable_sort(regs.begin(), regs.end(), [](auto& a, auto& b) { return a.first < b.first; });
   for (auto& [order, add] : regs) add(app);
+  int code = kExitOk;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help / --version exit 0; every malformed command line exits 1 (not CLI11's own codes)
     return app.exit(e) == 0 ? kExitOk : kExitError;
   } catch (const Exit& e) {
-    return e.code;
+    code = e.code;
   } catch (const throwkit::Error& e) {
     std::cerr << "throwkit: error: " << e.what() << "\n";
     return kExitError;
@@ -76,5 +125,11 @@ int main(int argc, char** argv) {
     std::cerr << "throwkit: error: " << e.what() << "\n";
     return kExitError;
   }
-  return kExitOk;
+  // A full disk or a closed pipe on stdout must not look like success (e.g. `> /dev/full`).
+  std::cout.flush();
+  if (!std::cout) {
+    std::cerr << "throwkit: error: cannot write to standard output (disk full or pipe closed?)\n";
+    return kExitError;
+  }
+  return code;
 }
