@@ -98,3 +98,9 @@ set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
   "cmake (>= 3.25), g++, libeigen3-dev, libyaml-cpp-dev, liburdfdom-dev, libignition-plugin-dev, nlohmann-json3-dev")
 set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)  # fast; the package test builds it
 include(CPack)
+
+# Python bindings (python/CMakeLists.txt; skipped with a message when pybind11 is missing).
+option(THROWKIT_BUILD_PYTHON "Build the throwkit Python module (pybind11) into <build>/python" ON)
+if(THROWKIT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

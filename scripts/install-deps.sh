@@ -17,6 +17,7 @@ PKGS=(
   libtbb-dev
   coinor-libclp-dev glpk-utils libglpk-dev
   python3 python3-jsonschema
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

@@ -1,0 +1,25 @@
+"""throwkit: plan verified robot throws into a box (Python bindings of the C++ library).
+
+    import throwkit
+    setup = throwkit.Setup.from_config("configs/panda_ball.yaml")
+    planner = throwkit.Planner(setup)
+    plan = planner.plan(target=(0.9, 0.3, -0.2))
+    if plan.feasible:
+        print(plan.release.time, plan.q.shape)
+
+Errors in input (files, keys, values) raise throwkit.Error carrying the library's message.
+"""
+import json as _json
+
+from ._throwkit import EffectorCommand, Error, Plan, Planner, PlanStatus, Release, Setup
+
+__all__ = ["EffectorCommand", "Error", "Plan", "Planner", "PlanStatus", "Release", "Setup", "plugins"]
+
+
+def plugins():
+    """The loaded plugins: a list of dicts with alias, kind, library, class and capabilities
+    (the same listing as `throwkit plugins --json` prints under "plugins")."""
+    return _json.loads(_throwkit._plugin_list_json())
+
+
+from . import _throwkit  # noqa: E402  (used by plugins())
