@@ -96,12 +96,12 @@ PyPlan plan_target(const Planner& planner, const Eigen::Vector3d& target,
 }
 
 void bind_results(py::module_& m) {
-  py::enum_<PlanStatus> status(m, "PlanStatus", "How a planning query ended (ok: a verified throw)");
+  py::enum_<PlanStatus> status(m, "PlanStatus",
+                              "How a planning query ended (ok: a verified throw); .name is the plan JSON's status");
   for (PlanStatus s : {PlanStatus::ok, PlanStatus::invalid_query, PlanStatus::no_candidate, PlanStatus::none_landing,
                        PlanStatus::none_within_limits, PlanStatus::none_collision_free, PlanStatus::budget_exhausted,
                        PlanStatus::command_before_start})
     status.value(std::string(to_string(s)).c_str(), s);
-  status.def("__str__", [](PlanStatus s) { return std::string(to_string(s)); });
 
   py::class_<ReleaseInfo>(m, "Release", "The nominal release (times on the plan's clock, s; world frame, m, m/s)")
       .def_readonly("time", &ReleaseInfo::time)

@@ -13,6 +13,9 @@ import json as _json
 
 from ._throwkit import EffectorCommand, Error, Plan, Planner, PlanStatus, Release, Setup
 
+for _cls in (EffectorCommand, Error, Plan, Planner, PlanStatus, Release, Setup):
+    _cls.__module__ = "throwkit"
+
 __all__ = ["EffectorCommand", "Error", "Plan", "Planner", "PlanStatus", "Release", "Setup", "plugins"]
 
 

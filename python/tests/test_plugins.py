@@ -1,0 +1,14 @@
+"""throwkit.plugins() is the listing `throwkit plugins --json` prints (one library function)."""
+import throwkit
+from conftest import cli_json
+
+
+def test_plugins_match_cli():
+    code, j = cli_json("plugins", "--json")
+    assert code == 0
+    mine = throwkit.plugins()
+    assert mine == j["plugins"]
+    aliases = {p["alias"] for p in mine}
+    assert {"flight/gravity", "effector/finger"} <= aliases
+    flight = next(p for p in mine if p["alias"] == "flight/gravity")
+    assert flight["kind"] == "flight" and flight["capabilities"]["closed_form"] is True
