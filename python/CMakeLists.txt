@@ -21,7 +21,7 @@ message(STATUS "throwkit Python bindings: for ${Python3_EXECUTABLE} (Python ${Py
 set(THROWKIT_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
 file(GLOB THROWKIT_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 pybind11_add_module(throwkit_python MODULE ${THROWKIT_PYTHON_SOURCES})
-target_link_libraries(throwkit_python PRIVATE throwkit_core)
+target_link_libraries(throwkit_python PRIVATE throwkit_core throwkit::experiments)
 target_compile_options(throwkit_python PRIVATE ${THROWKIT_WARNINGS})
 set_target_properties(throwkit_python PROPERTIES
   OUTPUT_NAME _throwkit

@@ -16,22 +16,12 @@
 #include "throwkit/plugin_list.hpp"
 #include "throwkit/setup.hpp"
 #include "throwkit/status.hpp"
+#include "py_plan.hpp"
 
 namespace py = pybind11;
 
 namespace throwkit::python {
 namespace {
-
-/// A plan as Python sees it: the C++ result, its JSON (plan_json, made once) and the sampled arrays.
-struct PyPlan {
-  ThrowPlan plan;
-  nlohmann::json json;
-  std::vector<std::string> joint_names;
-  Eigen::VectorXd t;
-  Eigen::MatrixXd q, qd, qdd;      ///< N x dof (arm joints, then base x, y)
-  Eigen::MatrixXd flight;          ///< M x 3 object centre from release to the box opening (m)
-  Eigen::VectorXd flight_t;        ///< M times of `flight` (trajectory clock, s)
-};
 
 /// The trajectory sampled every plan.dt on the grid trajectory_json uses (k dt, the last sample
 /// at the duration), unrounded.
@@ -191,4 +181,5 @@ PYBIND11_MODULE(_throwkit, m) {
   throwkit::python::bind_results(m);
   throwkit::python::bind_plan(m);
   throwkit::python::bind_setup_planner(m);
+  throwkit::python::bind_simulate(m);
 }
