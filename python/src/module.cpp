@@ -153,6 +153,8 @@ void bind_setup_planner(py::module_& m) {
                   "load_config(path) and make_setup; raises throwkit.Error on bad input")
       .def_property_readonly("config_file", [](const Setup& s) { return s.config.file; })
       .def_property_readonly("joint_names", [](const Setup& s) { return joint_names(s.robot); })
+      .def_property_readonly("tool_speed_limit", [](const Setup& s) { return s.robot.cartesian.max_speed; },
+                             "The tool's Cartesian speed cap from the robot limits YAML (m/s; 0: none)")
       .def_property_readonly("default_target", [](const Setup& s) -> std::optional<Eigen::Vector3d> {
         return s.config.default_target;
       });
