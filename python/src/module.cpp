@@ -148,8 +148,8 @@ void bind_plan(py::module_& m) {
 }
 
 void bind_setup_planner(py::module_& m) {
-  py::class_<Setup, std::shared_ptr<Setup>>(m, "Setup", "Everything a config describes, loaded (robot, plugins, BRT)")
-      .def_static("from_config", &setup_from_config, py::arg("path"), py::arg("progress") = false,
+  py::class_<Setup, std::shared_ptr<Setup>> setup(m, "Setup", "Everything a config describes, loaded (robot, plugins, BRT)");
+  setup.def_static("from_config", &setup_from_config, py::arg("path"), py::arg("progress") = false,
                   "load_config(path) and make_setup; raises throwkit.Error on bad input")
       .def_property_readonly("config_file", [](const Setup& s) { return s.config.file; })
       .def_property_readonly("joint_names", [](const Setup& s) { return joint_names(s.robot); })
@@ -158,6 +158,7 @@ void bind_setup_planner(py::module_& m) {
       .def_property_readonly("default_target", [](const Setup& s) -> std::optional<Eigen::Vector3d> {
         return s.config.default_target;
       });
+  bind_brt(m, setup);
 
   py::class_<Planner>(m, "Planner", "Box in, verified throw out; keeps the setup's offline data loaded")
       .def(py::init([](std::shared_ptr<Setup> setup) {

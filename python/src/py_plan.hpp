@@ -3,10 +3,12 @@
 #include <pybind11/pybind11.h>
 
 #include <nlohmann/json.hpp>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "throwkit/plan.hpp"
+#include "throwkit/setup.hpp"
 
 namespace throwkit::python {
 
@@ -23,5 +25,7 @@ struct PyPlan {
 
 /// Adds throwkit.simulate and its result class (simulate.cpp).
 void bind_simulate(pybind11::module_& m);
+/// Adds the Brt and RequiredSpeed classes and Setup.brt (brt.cpp).
+void bind_brt(pybind11::module_& m, pybind11::class_<Setup, std::shared_ptr<Setup>>& setup);
 
 }  // namespace throwkit::python

@@ -11,12 +11,12 @@ Errors in input (files, keys, values) raise throwkit.Error carrying the library'
 """
 import json as _json
 
-from ._throwkit import EffectorCommand, Error, Plan, Planner, PlanStatus, Release, Setup, SimulationResult, simulate
+from ._throwkit import Brt, EffectorCommand, Error, Plan, Planner, PlanStatus, Release, RequiredSpeed, Setup, SimulationResult, simulate
 
-for _cls in (EffectorCommand, Error, Plan, Planner, PlanStatus, Release, Setup, SimulationResult):
+for _cls in (Brt, EffectorCommand, Error, Plan, Planner, PlanStatus, Release, RequiredSpeed, Setup, SimulationResult):
     _cls.__module__ = "throwkit"
 
-__all__ = ["EffectorCommand", "Error", "Plan", "Planner", "PlanStatus", "Release", "Setup", "SimulationResult", "plugins", "simulate"]
+__all__ = ["Brt", "EffectorCommand", "Error", "Plan", "Planner", "PlanStatus", "Release", "RequiredSpeed", "Setup", "SimulationResult", "plugins", "simulate"]
 
 
 def plugins():
