@@ -1,0 +1,31 @@
+#pragma once
+// What the binding files of the throwkit Python module share (python/src/*.cpp).
+#include <pybind11/pybind11.h>
+
+#include <nlohmann/json.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "throwkit/plan.hpp"
+#include "throwkit/setup.hpp"
+
+namespace throwkit::python {
+
+/// A plan as Python sees it: the C++ result, its JSON (plan_json, made once) and the sampled arrays.
+struct PyPlan {
+  ThrowPlan plan;
+  nlohmann::json json;
+  std::vector<std::string> joint_names;
+  Eigen::VectorXd t;
+  Eigen::MatrixXd q, qd, qdd;      ///< N x dof (arm joints, then base x, y)
+  Eigen::MatrixXd flight;          ///< M x 3 object centre from release to the box opening (m)
+  Eigen::VectorXd flight_t;        ///< M times of `flight` (trajectory clock, s)
+};
+
+/// Adds throwkit.simulate and its result class (simulate.cpp).
+void bind_simulate(pybind11::module_& m);
+/// Adds the Brt and RequiredSpeed classes and Setup.brt (brt.cpp).
+void bind_brt(pybind11::module_& m, pybind11::class_<Setup, std::shared_ptr<Setup>>& setup);
+
+}  // namespace throwkit::python
