@@ -124,16 +124,6 @@ json error_response(const json& id, const std::string& code, const std::string& 
   return {{"id", id}, {"ok", false}, {"error", {{"code", code}, {"message", message}}}};
 }
 
-/// Names of every entry of a joint vector: the arm joints, then base_x, base_y for a mobile base.
-std::vector<std::string> dof_names(const RobotModel& robot) {
-  std::vector<std::string> names = robot.joint_names;
-  if (robot.base.present) {
-    names.push_back("base_x");
-    names.push_back("base_y");
-  }
-  return names;
-}
-
 }  // namespace
 
 Service::Service(std::shared_ptr<const Setup> setup, PlannerOptions planner_options, ServiceOptions options)
@@ -239,7 +229,7 @@ json Service::dispatch(const json& request) {
 json Service::do_plan(const json& request, bool replan) {
   const RobotModel& robot = setup_->robot;
   const int n = robot.total_dof();
-  const std::string joints = "one per joint, " + join(dof_names(robot));
+  const std::string joints = "one per joint, " + join(joint_names(robot));
   const char* what = replan ? "replan request" : "plan request";
   Fields r(request, what, {"op", "id", replan ? "from" : "state", "target", "base_pose", "samples"});
   const Stored* from_plan = nullptr;
@@ -346,7 +336,7 @@ json Service::do_info() const {
           {"dofs", s.robot.total_dof()},
           {"arm_dofs", s.robot.dof()},
           {"mobile_base", s.robot.base.present},
-          {"joint_names", dof_names(s.robot)},
+          {"joint_names", joint_names(s.robot)},
           {"object", s.object.name},
           {"plugins", plugins},
           {"versions", {{"protocol", kServiceProtocolVersion}, {"plugin_api", kPluginApiVersion}}},
