@@ -93,7 +93,7 @@ struct LandingCheck {
 /// box opening height and checks it against the opening shrunk by the object's half size and
 /// `tolerance` (m). A state that never descends through that height gives in_box = false and
 /// margin = -infinity. With `surface` (its frame shifted by `surface_origin` in the world, the
-/// mobile base's position), the whole flight from release to the opening is also checked against
+/// mobile base's position), a flight that lands in the opening is also checked, from release to the opening, against
 /// it: the object's bounding sphere (ObjectModel::bounding_radius), sampled at most
 /// kFlightCheckStep m apart, must stay outside the surface's solid; a flight that touches it
 /// gives in_box = false with surface_contact set.

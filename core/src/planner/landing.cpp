@@ -19,16 +19,31 @@ namespace {
 double first_surface_contact(const FlightModel& flight, const ObjectModel& object, const MountingSurface& surface,
                              const Eigen::Vector3d& origin, const ObjectState& s0, double t_end,
                              Eigen::Vector3d& at) {
-  const double g = std::max(9.81, flight.acceleration(s0).norm());
-  const double path = s0.v.norm() * t_end + 0.5 * g * t_end * t_end;
-  const int steps = std::clamp(static_cast<int>(std::ceil(path / kFlightCheckStep)), 8, 100000);
-  const double dt = t_end / steps, r = object.bounding_radius();
+  const double r = object.bounding_radius();
+  // The surface's solid lies below its top. A free flight's height rises, then falls (the
+  // vertical velocity only decreases, with or without drag), so while it is above top + r before
+  // its first descent through that height the sphere cannot touch the surface: step from there.
+  const double top = surface.type == MountingSurface::Type::Plane
+                         ? surface.height
+                         : surface.box_center.z() + 0.5 * surface.box_size.z();
+  double t0 = 0;
   ObjectState s = s0;
+  if (s0.p.z() - origin.z() > top + r) {
+    const double tc = flight.time_to_height(s0, origin.z() + top + r, t_end);
+    if (!(tc > 0)) return NAN;  // never down to the surface's top before the opening height
+    t0 = tc;
+    s = flight.propagate(s0, t0);
+  }
+  const double span = t_end - t0;
+  const double g = std::max(9.81, flight.acceleration(s).norm());
+  const double path = s.v.norm() * span + 0.5 * g * span * span;
+  const int steps = std::clamp(static_cast<int>(std::ceil(path / kFlightCheckStep)), 8, 100000);
+  const double dt = span / steps;
   for (int k = 0; k <= steps; ++k) {
     if (k > 0) s = flight.propagate(s, dt);
     if (surface_distance(surface, s.p - origin) < r) {
       at = s.p;
-      return k * dt;
+      return t0 + k * dt;
     }
   }
   return NAN;
@@ -51,7 +66,9 @@ LandingCheck check_landing(const FlightModel& flight, const ObjectModel& object,
   const double hy = 0.5 * box.size.y() - object.half_size() - tolerance;
   c.margin = std::min(hx - std::abs(dx), hy - std::abs(dy));
   c.in_box = c.margin >= 0;
-  if (surface) {
+  // Only a flight that would land in the box is flown against the surface: a miss is rejected
+  // as a miss either way, and the tolerated-window search calls this for many releases that miss.
+  if (surface && c.in_box) {
     c.surface_contact = first_surface_contact(flight, object, *surface, surface_origin, {p, v}, t, c.contact_point);
     if (!std::isnan(c.surface_contact)) c.in_box = false;
   }
