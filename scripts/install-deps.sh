@@ -18,6 +18,12 @@ PKGS=(
   coinor-libclp-dev glpk-utils libglpk-dev
   python3 python3-jsonschema
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  # ROS 1 as Debian packages it (the throwkit_ros package and its rostest tests)
+  ros-core-dev ros-message-generation libgeometry-msgs-dev libtrajectory-msgs-dev
+  libsensor-msgs-dev libstd-msgs-dev librostest-dev python3-rostest python3-rospy
+  python3-roslaunch rosbash
+  # headless browser for the viewer's rendering test
+  chromium
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
