@@ -21,7 +21,7 @@ PKGS=(
   # ROS 1 as Debian packages it (the throwkit_ros package and its rostest tests)
   ros-core-dev ros-message-generation libgeometry-msgs-dev libtrajectory-msgs-dev
   libsensor-msgs-dev libstd-msgs-dev librostest-dev python3-rostest python3-rospy
-  python3-roslaunch rosbash
+  python3-roslaunch rosbash python3-geometry-msgs python3-sensor-msgs python3-trajectory-msgs
   # headless browser for the viewer's rendering test
   chromium
 )

@@ -19,13 +19,29 @@
 
 namespace throwkit {
 
-std::string Violation::message() const {
+namespace {
+std::string violation_text(const Violation& v, const std::string& joint_name) {
   std::ostringstream o;
   o.precision(10);
-  o << to_string(quantity);
-  if (dof >= 0) o << " of joint " << dof;
-  o << " at t = " << time << " s: " << value << " exceeds the limit " << limit;
+  o << to_string(v.quantity);
+  if (v.dof >= 0) {
+    o << " of joint " << v.dof + 1;
+    if (!joint_name.empty()) o << " (" << joint_name << ")";
+  }
+  o << " at t = " << v.time << " s: " << v.value << " exceeds the limit " << v.limit;
   return o.str();
+}
+}  // namespace
+
+std::string Violation::message() const { return violation_text(*this, ""); }
+
+std::string Violation::message(const RobotModel& model) const {
+  std::string name;
+  const int na = static_cast<int>(model.joint_names.size());
+  if (dof >= 0 && dof < na) name = model.joint_names[static_cast<size_t>(dof)];
+  else if (model.base.present && dof == na) name = "base_x";
+  else if (model.base.present && dof == na + 1) name = "base_y";
+  return violation_text(*this, name);
 }
 
 namespace {

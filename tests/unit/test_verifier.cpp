@@ -164,6 +164,10 @@ TEST(VerifierPanda, VelocityPeakBetweenDenseSamples) {
   EXPECT_NEAR(v->time, ts, 1e-12);
   EXPECT_NEAR(v->value, Vp, 1e-12);
   EXPECT_DOUBLE_EQ(v->limit, V);
+  // Messages number joints from 1 (the URDF's panda_joint1 is index 0) and name them.
+  EXPECT_EQ(v->message().rfind("velocity of joint 1 at t = ", 0), 0u) << v->message();
+  EXPECT_EQ(v->message(m).rfind("velocity of joint 1 (" + m.joint_names[0] + ") at t = ", 0), 0u)
+      << v->message(m);
 }
 
 TEST(VerifierPanda, AccelerationPeakAtSegmentBoundary) {

@@ -41,7 +41,11 @@ struct Violation {
   Quantity quantity = Quantity::none;  ///< position, velocity, acceleration, jerk, torque, cartesian_speed, continuity
   int dof = -1;          ///< joint index (0-based; -1 for Cartesian)
   double time = 0, value = 0, limit = 0;  ///< s; the value found and the limit it breaks (SI units)
+  /// "velocity of joint 4 at t = ...": joints are numbered from 1 in every message.
   std::string message() const;
+  /// The same, naming the joint as the URDF does: "velocity of joint 4 (panda_joint4) at t = ...";
+  /// the planar base's DoFs are "base_x" and "base_y".
+  std::string message(const RobotModel& model) const;
 };
 
 /// Scratch memory of verify() for one robot model (its arm DoF count): sample times and flags,

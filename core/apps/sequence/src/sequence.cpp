@@ -456,7 +456,7 @@ class SequencePlanner {
       auto viol = verify(traj, m_, vopt);
       timing_["verifier"] += ms_since(t1);
       if (viol) {
-        why = "verifier: " + viol->message();
+        why = "verifier: " + viol->message(m_);
         scale *= 0.7;
         lim.qd_max = limits_.qd_max * scale;
         lim.qdd_max = limits_.qdd_max * scale;
