@@ -68,6 +68,11 @@ configure_package_config_file(cmake/throwkitConfig.cmake.in
   PATH_VARS THROWKIT_PLUGIN_INSTALL_DIR THROWKIT_DATA_INSTALL_DIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/throwkitConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
+# The build-tree package, for the ROS package (scripts/build.sh: -Dthrowkit_DIR=<build>/throwkit-build).
+export(EXPORT throwkitTargets NAMESPACE throwkit:: FILE ${CMAKE_BINARY_DIR}/throwkit-build/throwkitTargets.cmake)
+configure_file(ros/cmake/throwkitBuildConfig.cmake.in ${CMAKE_BINARY_DIR}/throwkit-build/throwkitConfig.cmake @ONLY)
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/throwkitConfigVersion.cmake
+  ${CMAKE_BINARY_DIR}/throwkit-build/throwkitConfigVersion.cmake COPYONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/throwkitConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/throwkitConfigVersion.cmake
               cmake/ThrowkitPlugin.cmake

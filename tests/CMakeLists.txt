@@ -72,3 +72,30 @@ foreach(mode deb move)
   set_tests_properties(${name} PROPERTIES TIMEOUT 1800 LABELS package
     ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
 endforeach()
+
+# The ROS interface (tests/ros, docs/ros.md): ros_build builds the catkin package into
+# <build>/ros (ros/build_ros.sh; a no-op when up to date), then each test starts its own roscore
+# on a free loopback port and throwkit_node, and checks it with rospy. Without ROS 1 (catkin) at
+# configure time, one test says so and is skipped.
+file(GLOB THROWKIT_OPT_ROS_CATKIN /opt/ros/*/share/catkin/cmake/catkinConfig.cmake)
+if(EXISTS /usr/share/catkin/cmake/catkinConfig.cmake OR THROWKIT_OPT_ROS_CATKIN)
+  add_test(NAME ros_build COMMAND ${PROJECT_SOURCE_DIR}/ros/build_ros.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(ros_build PROPERTIES TIMEOUT 900 LABELS ros FIXTURES_SETUP ros_package RUN_SERIAL TRUE)
+  foreach(t plan:panda_ball.yaml replan:panda_ball.yaml pneumatic:panda_pneumatic_pollen.yaml)
+    string(REPLACE ":" ";" t ${t})
+    list(GET t 0 name)
+    list(GET t 1 config)
+    set(params)
+    if(name STREQUAL "replan")
+      set(params _rate:=20 _commit_time:=0.1)
+    endif()
+    add_test(NAME ros_${name}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros/run_ros_test.sh ${CMAKE_BINARY_DIR} configs/${config}
+              ${CMAKE_CURRENT_SOURCE_DIR}/ros/test_ros_${name}.py ${params})
+    set_tests_properties(ros_${name} PROPERTIES TIMEOUT 120 LABELS ros SKIP_RETURN_CODE 77
+      FIXTURES_REQUIRED ros_package ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
+  endforeach()
+else()
+  add_test(NAME ros_absent COMMAND sh -c "echo 'SKIP: ROS 1 (catkin) not installed; scripts/install-deps.sh installs it'; exit 77")
+  set_tests_properties(ros_absent PROPERTIES LABELS ros SKIP_RETURN_CODE 77)
+endif()

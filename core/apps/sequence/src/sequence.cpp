@@ -3,6 +3,8 @@
 // jerk-limited timing through the waypoints, verifier and FCL along the timed trajectory.
 #include "throwkit_apps/sequence.hpp"
 
+#include "pose_ik.hpp"
+
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -113,6 +115,14 @@ Ik6 solve_ik6(const RobotModel& m, RobotWorkspace& ws, const Eigen::Isometry3d& 
 }
 
 }  // namespace
+
+bool sequence_detail::solve_pose_ik(const RobotModel& m, RobotWorkspace& ws, const Eigen::Isometry3d& target,
+                                    const Eigen::VectorXd& seed, Eigen::VectorXd& q, double& pos_err) {
+  const Ik6 r = solve_ik6(m, ws, target, seed);
+  q = r.q;
+  pos_err = r.pos_err;
+  return r.ok;
+}
 
 // ------------------------------------------------------------------------------- poses file
 SequencePoses load_sequence_poses(const std::string& file, int dof) {
