@@ -181,8 +181,12 @@ class ThrowkitNode {
     const auto t0 = Clock::now();
     const ros::Time now = ros::Time::now();
     if (!armed_ || committed_) return;
-    if (last_replan_ && (now - *last_replan_).toSec() < 1.0 / rate_ - 1e-4) return;  // at most ~rate
-    last_replan_ = now;
+    // At most ~rate on average: replan slots 1/rate apart; a pose before the next slot is
+    // skipped, one after it takes it (a slot missed by more than half a period is dropped, so two
+    // replans are never closer than half a period).
+    const double period = 1.0 / rate_;
+    if (next_slot_ && now < *next_slot_) return;
+    next_slot_ = next_slot_ && (now - *next_slot_).toSec() < 0.5 * period ? *next_slot_ + ros::Duration(period) : now + ros::Duration(period);
     throwkit::TargetBox box;
     std::string why = check_frame(msg->header.frame_id, frame_, "box_pose");
     if (why.empty()) why = box_from_pose(msg->pose, box_size_, box);
@@ -226,6 +230,19 @@ class ThrowkitNode {
     } else {
       at(t0 + ros::Duration(P.command.command_time), throwkit::SequenceCommand{"gripper_open", P.command.command_time, "throw"});
     }
+    // commit: no replan of this throw from min(command time, release - commit_time) on
+    const double t_commit = std::min(P.command.command_time, P.release.time - commit_time_);
+    const uint32_t id = current_->id;
+    timers_.push_back(nh_.createTimer(
+        std::max(ros::Duration(1e-3), t0 + ros::Duration(t_commit) - ros::Time::now()),
+        [this, id, t0](const ros::TimerEvent&) {
+          if (committed_ || !current_ || current_->id != id) return;
+          committed_ = true;
+          const ros::Time now = ros::Time::now();
+          publish_status("committed", "commit time reached: plan " + std::to_string(id) + " is executed as planned", false,
+                         0, now, 0, (now - t0).toSec());
+        },
+        true));
     // done: disarm once the trajectory has ended
     timers_.push_back(nh_.createTimer(
         std::max(ros::Duration(1e-3), t0 + ros::Duration(P.trajectory.duration()) - ros::Time::now()),
@@ -374,7 +391,7 @@ class ThrowkitNode {
   bool armed_ = false, committed_ = false;
   throwkit::JointState arm_start_;
   std::optional<Current> current_;
-  std::optional<ros::Time> last_replan_;
+  std::optional<ros::Time> next_slot_;
   uint32_t plan_id_ = 0;
   std::vector<ros::Timer> timers_;
   ros::Publisher trajectory_pub_, release_pub_, status_pub_, open_pub_, vacuum_on_pub_, vacuum_off_pub_, push_pub_,
