@@ -18,7 +18,7 @@ import time
 
 import rospy
 from geometry_msgs.msg import PoseStamped
-from throwkit_ros.msg import ReplanStatus
+from throwkit_ros.msg import ReplanStatus, ThrowCommand
 from throwkit_ros.srv import Arm, ArmRequest
 from trajectory_msgs.msg import JointTrajectory
 
@@ -30,7 +30,7 @@ rospy.init_node("bench_ros_replan", anonymous=True)
 rostk.wait_for_node()
 rate = rospy.get_param("/throwkit_node/rate")
 lock = threading.Lock()
-statuses, traj_recv, sent = [], {}, []
+statuses, traj_recv, sent, releases = [], {}, [], {}
 
 
 def on_status(m):
@@ -45,6 +45,14 @@ def on_traj(m):
 
 rospy.Subscriber("/throwkit_node/replan_status", ReplanStatus, on_status, queue_size=10000)
 rospy.Subscriber("/throwkit_node/trajectory", JointTrajectory, on_traj, queue_size=10000)
+
+
+def on_release(m):
+    with lock:
+        releases[m.plan_id] = m.release_time
+
+
+rospy.Subscriber("/throwkit_node/release", ThrowCommand, on_release, queue_size=10000)
 pub = rospy.Publisher("/box_pose", PoseStamped, queue_size=100, tcp_nodelay=True)
 arm = rospy.ServiceProxy("/throwkit_node/arm", Arm)
 while pub.get_num_connections() == 0:
@@ -94,15 +102,22 @@ def pct(v, q):
 
 lat = [s.latency_ms for s in pubd]
 plan_ms = [s.plan_ms for s in pubd]
-# end to end: the pose this replan answered is the last one sent at or before the status stamp
+# end to end: sending the box pose a replan answered (ReplanStatus.box_stamp) to receiving its trajectory
+sent_at = {stamp: wall for wall, stamp in sent_list}
 e2e = []
-sent_stamps = [s for _, s in sent_list]
 for s in pubd:
     ts = s.header.stamp.to_sec()
-    if ts in recv:
-        i = max(j for j in range(len(sent_stamps)) if sent_stamps[j] <= ts + 1e-9) if sent_stamps[0] <= ts else None
-        if i is not None:
-            e2e.append(1e3 * (recv[ts] - sent_list[i][0]))
+    bs = s.box_stamp.to_sec()
+    if ts in recv and bs in sent_at:
+        e2e.append(1e3 * (recv[ts] - sent_at[bs]))
+ahead = [releases[s.plan_id] for s in pubd if s.plan_id in releases]
+a2c, phase_start = [], None
+for s in st:
+    if s.published and s.elapsed == 0:
+        phase_start = s.header.stamp.to_sec()
+    if s.status == "committed" and phase_start is not None:
+        a2c.append(s.header.stamp.to_sec() - phase_start)
+        phase_start = None
 gaps = []
 for a, b in zip(attempts, attempts[1:]):
     if b.elapsed > 0:  # same armed phase
@@ -122,6 +137,10 @@ out = {
     "planner_ms": {"median": round(statistics.median(plan_ms), 3), "p99": round(pct(plan_ms, 0.99), 3)} if plan_ms else None,
     "node_over_planner_median": round(statistics.median(lat) / statistics.median(plan_ms), 3) if lat and plan_ms else None,
     "end_to_end_ms": {"median": round(statistics.median(e2e), 3), "p99": round(pct(e2e, 0.99), 3)} if e2e else None,
+    # time from each published replan's start state to its release: how far ahead the throw is
+    "release_ahead_s": {"median": round(statistics.median(ahead), 3), "min": round(min(ahead), 3), "max": round(max(ahead), 3)} if ahead else None,
+    # first plan of an armed phase to its commit, per committed throw
+    "arm_to_commit_s": {"median": round(statistics.median(a2c), 3), "max": round(max(a2c), 3)} if a2c else None,
     "statuses": {k: sum(1 for s in st if s.status == k) for k in sorted(set(s.status for s in st))},
 }
 print(json.dumps(out, indent=1), flush=True)

@@ -1,6 +1,6 @@
 """The box_pose replanning loop against a 100 Hz pose stream (run by run_ros_test.sh with
 configs/panda_ball.yaml, _rate:=20 _commit_time:=0.1): replans at about ~rate (slots 1/rate
-apart, never closer than half a period), each trajectory within the limits and starting at the state the previous one
+apart, never closer than a quarter period), each trajectory within the limits and starting at the state the previous one
 commands at that instant, no replan after the commit time, bad poses answered with a status."""
 import bisect
 import math
@@ -117,7 +117,7 @@ for s in st:
     prev = s
 if gaps:
     med = statistics.median(gaps)
-    check(min(gaps) >= 0.5 / RATE - 1e-3, f"no two replans closer than half a period 0.5/rate = {0.5 / RATE:.3f} s (closest {min(gaps):.4f} s)")
+    check(min(gaps) >= 0.25 / RATE - 1e-3, f"no two replans closer than a quarter period 0.25/rate = {0.25 / RATE:.4f} s (closest {min(gaps):.4f} s)")
     n_armed = sum(gaps)
     check(len(gaps) <= n_armed * RATE + 1, f"at most rate x time replans: {len(gaps)} intervals in {n_armed:.3f} s at {RATE} Hz")
     check(med <= 1 / RATE + 0.015, f"median replan interval {med:.4f} s ~ 1/rate (achieved {1 / med:.1f} Hz; configured {RATE} Hz, poses at 100 Hz)")

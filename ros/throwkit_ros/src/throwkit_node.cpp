@@ -163,8 +163,10 @@ class ThrowkitNode {
   }
 
   void publish_status(const std::string& status, const std::string& reason, bool published, uint32_t id,
-                      const ros::Time& stamp, double latency_ms, double elapsed, double plan_ms = 0) {
+                      const ros::Time& stamp, double latency_ms, double elapsed, double plan_ms = 0,
+                      const ros::Time& box_stamp = ros::Time()) {
     ReplanStatus s;
+    s.box_stamp = box_stamp;
     s.header.stamp = stamp;
     s.header.frame_id = frame_;
     s.plan_id = id;
@@ -181,16 +183,17 @@ class ThrowkitNode {
     const auto t0 = Clock::now();
     const ros::Time now = ros::Time::now();
     if (!armed_ || committed_) return;
-    // At most ~rate on average: replan slots 1/rate apart; a pose before the next slot is
-    // skipped, one after it takes it (a slot missed by more than half a period is dropped, so two
-    // replans are never closer than half a period).
+    // At most ~rate on average: replan slots 1/rate apart; a pose more than a quarter period
+    // before the next slot is skipped, a later one takes it (a slot missed by more than half a
+    // period is dropped), so a stream at the rate itself is taken whole despite its jitter, and
+    // two replans are never closer than a quarter period.
     const double period = 1.0 / rate_;
-    if (next_slot_ && now < *next_slot_) return;
+    if (next_slot_ && (*next_slot_ - now).toSec() > 0.25 * period) return;
     next_slot_ = next_slot_ && (now - *next_slot_).toSec() < 0.5 * period ? *next_slot_ + ros::Duration(period) : now + ros::Duration(period);
     throwkit::TargetBox box;
     std::string why = check_frame(msg->header.frame_id, frame_, "box_pose");
     if (why.empty()) why = box_from_pose(msg->pose, box_size_, box);
-    if (!why.empty()) return publish_status("invalid_request", why, false, 0, now, ms_since(t0), 0);
+    if (!why.empty()) return publish_status("invalid_request", why, false, 0, now, ms_since(t0), 0, 0, msg->header.stamp);
     // The start state: the commanded state of the current trajectory now, or the armed start.
     throwkit::ThrowQuery q = planner_->make_query(box.center, arm_start_.q);
     if (arm_start_.q.size() > 0) q.current = arm_start_;
@@ -208,7 +211,7 @@ class ThrowkitNode {
     }
     std::string status;
     throwkit::ThrowPlan p = plan(q, status);
-    if (!p.feasible) return publish_status(status, p.reason, false, 0, now, ms_since(t0), elapsed, p.timing.total);
+    if (!p.feasible) return publish_status(status, p.reason, false, 0, now, ms_since(t0), elapsed, p.timing.total, msg->header.stamp);
     const uint32_t id = ++plan_id_;
     trajectory_pub_.publish(trajectory_to_msg(p, setup_->robot.dof(), names_, now, frame_));
     const double volts = voltage_for(p);
@@ -216,7 +219,7 @@ class ThrowkitNode {
     const double plan_ms = p.timing.total;
     current_ = Current{std::move(p), now, id};
     schedule_throw(volts);
-    publish_status(status, "", true, id, now, ms_since(t0), elapsed, plan_ms);
+    publish_status(status, "", true, id, now, ms_since(t0), elapsed, plan_ms, msg->header.stamp);
   }
 
   /// One-shot timers for the current plan's effector command (replaced by every new plan).
