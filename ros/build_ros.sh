@@ -23,7 +23,9 @@ if [ ! -f "$build/throwkit-build/throwkitConfig.cmake" ]; then
 fi
 # The main build's compiler launcher (e.g. ccache) is reused.
 launcher=$(sed -n 's/^CMAKE_CXX_COMPILER_LAUNCHER:[A-Z]*=//p' "$build/CMakeCache.txt")
-cmake -S "$root/ros/throwkit_ros" -B "$build/ros" -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+# Configured once (catkin's configure takes ~10 s); later builds re-run it only when a CMake
+# input changed (cmake --build does that).
+[ -f "$build/ros/CMakeCache.txt" ] || cmake -S "$root/ros/throwkit_ros" -B "$build/ros" -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
   -DCMAKE_PREFIX_PATH="$ros_prefix" -Dthrowkit_DIR="$build/throwkit-build" -DCATKIN_ENABLE_TESTING=OFF \
   ${launcher:+-DCMAKE_CXX_COMPILER_LAUNCHER=$launcher} >/dev/null
 cmake --build "$build/ros" -j"${THROWKIT_JOBS:-2}"

@@ -102,8 +102,17 @@ with lock:
 attempts = [s for s in st if s.status != "committed"]
 ok = [s for s in attempts if s.published]
 check(len(ok) >= 10, f"{len(ok)} replans published of {len(attempts)} attempts ({len(st) - len(attempts)} commits)")
-bad_status = [(s.status, s.reason) for s in attempts if s.status != "ok"]
-check(not bad_status, f"every replan attempt feasible: {bad_status[:3]}")
+# A replan from a moving state may be infeasible (e.g. joint 1 too close to its limit at that
+# speed): it must say why in the planner's terms, publish nothing, and leave the current
+# trajectory running (the continuity check below samples the last published one).
+PLAN_STATUSES = {"ok", "no_candidate", "none_landing", "none_within_limits", "none_collision_free",
+                 "budget_exhausted", "command_before_start", "invalid_query"}
+bad_status = [(s.status, s.reason[:80]) for s in attempts if s.status not in PLAN_STATUSES or
+              (s.status == "ok") != s.published or (s.status != "ok" and not s.reason)]
+check(not bad_status, f"every attempt has a planner status, a reason when infeasible, a trajectory when ok: {bad_status[:3]}")
+n_inf = sum(1 for s in attempts if s.status != "ok")
+print(f"{n_inf} of {len(attempts)} replans infeasible: {sorted(set(s.status for s in attempts if s.status != 'ok'))}", flush=True)
+check(len(ok) >= 0.5 * len(attempts), f"most replans feasible ({len(ok)} of {len(attempts)})")
 
 # rate: consecutive attempts of one armed phase at least 1/rate apart (the limiter), and about 1/rate
 gaps = []
