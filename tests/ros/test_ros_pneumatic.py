@@ -123,6 +123,47 @@ check(len(vv) == 1 and abs(vv[0] - volts(push["pressure_bar"])) <= 1e-4, f"~pres
 n_traj = sum(1 for e in ev if e[1] == "trajectory")
 check(n_traj == len(seq["steps"]), f"one ~trajectory per step ({n_traj} == {len(seq['steps'])})")
 
+# --- the armed loop with the pneumatic tool: box poses until the push; the valve topics fire at
+# the final plan's command time with its pressure
+from geometry_msgs.msg import PoseStamped  # noqa: E402
+from throwkit_ros.msg import ThrowCommand  # noqa: E402
+from throwkit_ros.srv import Arm, ArmRequest  # noqa: E402
+
+rels = []
+rospy.Subscriber("/throwkit_node/release", ThrowCommand, lambda m: rels.append((time.time(), m)), queue_size=100)
+with lock:
+    events.clear()
+box_pub = rospy.Publisher("/box_pose", PoseStamped, queue_size=10)
+while box_pub.get_num_connections() == 0:
+    time.sleep(0.05)
+time.sleep(0.3)
+check(rospy.ServiceProxy("/throwkit_node/arm", Arm)(ArmRequest(arm=True)).ok, "arm (pneumatic)")
+t_end = time.time() + 5.0
+while time.time() < t_end:
+    with lock:
+        if any(k == "push" for _, k, _ in events):
+            break
+    bp = PoseStamped()
+    bp.header.stamp = rospy.Time.now()
+    bp.header.frame_id = "panda_link0"
+    bp.pose.position.x, bp.pose.position.y, bp.pose.position.z = ref["target"]
+    bp.pose.orientation.w = 1.0
+    box_pub.publish(bp)
+    time.sleep(0.01)
+time.sleep(0.3)
+with lock:
+    ev = sorted(events)
+kinds_seen = [k for _, k, _ in ev if k in ("vacuum_off", "push")]
+check(sorted(kinds_seen) == ["push", "vacuum_off"], f"armed pneumatic throw: one vacuum_off and one push ({kinds_seen})")
+if rels and kinds_seen:
+    last = rels[-1][1]
+    t_push = next(t for t, k, _ in ev if k == "push")
+    due = last.header.stamp.to_sec() + last.command_time
+    check(abs(t_push - due) < 0.1, f"push {1e3 * (t_push - due):.1f} ms from the final plan's command time (stamp + {last.command_time:.3f} s)")
+    pressures = [(t, d) for t, k, d in ev if k == "pressure"]
+    check(bool(pressures) and abs(pressures[-1][1] - last.pressure_bar) <= 1e-5 and pressures[-1][0] <= t_push,
+          f"last ~pressure {pressures[-1][1] if pressures else None} bar == the final plan's {last.pressure_bar:.4f}, before the push")
+
 # --- bad requests
 for label, r, word in (("negative time_scale", RunSequenceRequest(poses_file=POSES, time_scale=-1), "time_scale"),
                        ("missing poses file", RunSequenceRequest(poses_file="configs/no_such_poses.yaml"), "no_such_poses")):
