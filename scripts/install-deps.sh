@@ -17,7 +17,7 @@ PKGS=(
   libtbb-dev
   coinor-libclp-dev glpk-utils libglpk-dev
   python3 python3-jsonschema
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-scipy
   # ROS 1 as Debian packages it (the throwkit_ros package and its rostest tests)
   ros-core-dev ros-message-generation libgeometry-msgs-dev libtrajectory-msgs-dev
   libsensor-msgs-dev libstd-msgs-dev librostest-dev python3-rostest python3-rospy
