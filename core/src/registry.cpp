@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <utility>
 
 #include "throwkit/end_effector.hpp"
 #include "throwkit/error.hpp"
@@ -76,6 +77,8 @@ struct PluginRegistry::Impl {
   std::set<std::string> loaded_files;      // file names already loaded (first folder wins)
   std::map<std::string, std::string> conflicts;  // class name -> why it is ambiguous (two libraries)
   std::vector<std::string> errors;
+  // alias -> in-process factory (register_factory); shared so that a call outlives unregistering
+  std::map<std::string, std::shared_ptr<const RawFactory>> factories;
   mutable std::mutex mu;
 };
 
@@ -250,6 +253,13 @@ std::shared_ptr<Plugin> PluginRegistry::create_raw(const std::string& alias,
     throw Error(msg);
   }
   const std::string cls = impl_->infos[it->second].class_name;
+  if (auto f = impl_->factories.find(alias); f != impl_->factories.end()) {
+    const std::shared_ptr<const RawFactory> factory = f->second;
+    lock.unlock();  // the factory may take other locks (the Python GIL)
+    std::shared_ptr<Plugin> made = (*factory)();
+    if (!made) throw Error("plugin '" + alias + "' (" + cls + "): its factory returned no instance");
+    return made;
+  }
   if (auto c = impl_->conflicts.find(cls); c != impl_->conflicts.end()) {
     const std::string msg = "cannot create plugin '" + alias + "': " + c->second;
     lock.unlock();
@@ -264,6 +274,58 @@ std::shared_ptr<Plugin> PluginRegistry::create_raw(const std::string& alias,
     throw Error("plugin '" + alias + "' (" + cls +
                 ") was not registered with THROWKIT_REGISTER_PLUGIN (missing throwkit::Plugin interface)");
   return base;
+}
+
+void PluginRegistry::throw_empty_factory(const std::string& alias) {
+  throw Error("register_factory: the factory for '" + alias + "' is empty");
+}
+
+void PluginRegistry::register_raw(const std::string& alias, const std::string& iface, RawFactory factory,
+                                  const std::string& origin, bool replace) {
+  const std::string kind = kind_of(alias);
+  const auto k = kKindInterface.find(kind);
+  if (k == kKindInterface.end() || k->second != iface || alias.size() <= kind.size() + 1) {
+    std::string expected;
+    for (const auto& [name, i] : kKindInterface)
+      if (i == iface) expected = name;
+    throw Error("register_factory: alias '" + alias + "' must be '" + expected + "/<name>' for a " + iface +
+                " (the kind prefix selects the interface)");
+  }
+  std::shared_ptr<const RawFactory> old;  // released after the lock (its destructor may take the GIL)
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  if (auto it = impl_->by_alias.find(alias); it != impl_->by_alias.end()) {
+    const bool ours = impl_->factories.count(alias) > 0;
+    if (!ours || !replace)
+      throw Error("register_factory: alias '" + alias + "' is already provided by " + impl_->infos[it->second].library +
+                  (ours ? " (pass replace=true to replace it)" : "; choose another name"));
+    PluginInfo& info = impl_->infos[it->second];
+    info.library = info.class_name = origin;
+    old = std::exchange(impl_->factories[alias], std::make_shared<const RawFactory>(std::move(factory)));
+    return;
+  }
+  PluginInfo info;
+  info.alias = alias;
+  info.kind = kind;
+  info.library = info.class_name = origin;
+  info.interfaces = {iface};
+  impl_->by_alias[alias] = impl_->infos.size();
+  impl_->infos.push_back(info);
+  impl_->factories[alias] = std::make_shared<const RawFactory>(std::move(factory));
+}
+
+bool PluginRegistry::unregister_factory(const std::string& alias) {
+  std::shared_ptr<const RawFactory> old;  // released after the lock (its destructor may take the GIL)
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  const auto f = impl_->factories.find(alias);
+  if (f == impl_->factories.end()) return false;
+  old = std::move(f->second);
+  impl_->factories.erase(f);
+  const std::size_t gone = impl_->by_alias.at(alias);
+  impl_->infos.erase(impl_->infos.begin() + static_cast<std::ptrdiff_t>(gone));
+  impl_->by_alias.erase(alias);
+  for (auto& [a, index] : impl_->by_alias)
+    if (index > gone) --index;
+  return true;
 }
 
 }  // namespace throwkit

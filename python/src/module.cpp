@@ -63,9 +63,19 @@ void flight_arrays(PyPlan& p) {
   }
 }
 
-std::shared_ptr<Setup> setup_from_config(const std::string& path, bool progress) {
+std::shared_ptr<Setup> setup_from_config(const std::string& path, bool progress, const std::optional<std::string>& flight,
+                                         const py::object& flight_params) {
+  std::string params_json;
+  if (!flight_params.is_none()) params_json = py::module_::import("json").attr("dumps")(flight_params).cast<std::string>();
   py::gil_scoped_release nogil;
-  const Config cfg = load_config(path);
+  Config cfg = load_config(path);
+  if (flight) {  // the override replaces plugins.flight (alias and params)
+    cfg.flight.alias = *flight;
+    cfg.flight.params = params_json.empty() ? YAML::Node() : YAML::Load(params_json);  // JSON is YAML
+    cfg.flight.where = path + ": plugins.flight (overridden by Setup.from_config(flight=...))";
+  } else if (!params_json.empty()) {
+    throw Error("Setup.from_config: flight_params given without flight (name the flight model alias too)");
+  }
   return make_setup(cfg, SetupOptions{.progress = progress});
 }
 
@@ -82,6 +92,19 @@ PyPlan plan_target(const Planner& planner, const Eigen::Vector3d& target,
     sample_arrays(p);
     flight_arrays(p);
   }
+  return p;
+}
+
+/// Plan.from_json: the library's reader; the arrays are sampled from the rebuilt trajectory.
+PyPlan plan_from_json_text(const std::string& text, const std::shared_ptr<Setup>& setup) {
+  py::gil_scoped_release nogil;  // plan_json with a setup flies the setup's (maybe Python) flight model
+  PlanDocument doc = plan_from_json(text);
+  PyPlan p;
+  p.json = setup ? plan_json(doc, *setup) : doc.source;
+  p.joint_names = doc.joint_names;
+  p.plan = std::move(doc.plan);
+  sample_arrays(p);
+  flight_arrays(p);
   return p;
 }
 
@@ -150,7 +173,9 @@ void bind_plan(py::module_& m) {
 void bind_setup_planner(py::module_& m) {
   py::class_<Setup, std::shared_ptr<Setup>> setup(m, "Setup", "Everything a config describes, loaded (robot, plugins, BRT)");
   setup.def_static("from_config", &setup_from_config, py::arg("path"), py::arg("progress") = false,
-                  "load_config(path) and make_setup; raises throwkit.Error on bad input")
+                  py::arg("flight") = py::none(), py::arg("flight_params") = py::none(),
+                  "load_config(path) and make_setup; flight / flight_params replace the config's plugins.flight "
+                  "(alias, params dict). Raises throwkit.Error on bad input")
       .def_property_readonly("config_file", [](const Setup& s) { return s.config.file; })
       .def_property_readonly("joint_names", [](const Setup& s) { return joint_names(s.robot); })
       .def_property_readonly("tool_speed_limit", [](const Setup& s) { return s.robot.cartesian.max_speed; },
@@ -159,10 +184,13 @@ void bind_setup_planner(py::module_& m) {
         return s.config.default_target;
       });
   bind_brt(m, setup);
+  bind_flight(m, setup);
+  bind_hedgehog(m, setup);
 
   py::class_<Planner>(m, "Planner", "Box in, verified throw out; keeps the setup's offline data loaded")
       .def(py::init([](std::shared_ptr<Setup> setup) {
              if (!setup) throw Error("Planner: setup is None");
+             py::gil_scoped_release nogil;
              PlannerOptions opt = load_planner_options(setup->config);
              return std::make_unique<Planner>(setup, opt);
            }),
@@ -171,7 +199,11 @@ void bind_setup_planner(py::module_& m) {
            "Plans a throw to the box centred at target (x, y, z in m, arm base frame) from the joint "
            "positions start (None: the config's start_q or the limits' midpoint)");
 
-  m.def("_plugin_list_json", [] { return plugin_list_json().dump(); },
+  m.def("_plan_from_json", &plan_from_json_text, py::arg("text"), py::arg("setup") = py::none());
+  m.def("_plugin_list_json", [] {
+    py::gil_scoped_release nogil;  // lists Python flight models too (their factories take the GIL)
+    return plugin_list_json().dump();
+  },
         "The loaded plugins as a JSON array (alias, kind, library, class, capabilities)");
 }
 

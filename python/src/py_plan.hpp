@@ -27,5 +27,9 @@ struct PyPlan {
 void bind_simulate(pybind11::module_& m);
 /// Adds the Brt and RequiredSpeed classes and Setup.brt (brt.cpp).
 void bind_brt(pybind11::module_& m, pybind11::class_<Setup, std::shared_ptr<Setup>>& setup);
+/// Adds ObjectState, FlightPlugin, Setup.flight and the Python flight model registration (flight.cpp).
+void bind_flight(pybind11::module_& m, pybind11::class_<Setup, std::shared_ptr<Setup>>& setup);
+/// Adds Setup.hedgehog and the HedgehogTable class (hedgehog.cpp).
+void bind_hedgehog(pybind11::module_& m, pybind11::class_<Setup, std::shared_ptr<Setup>>& setup);
 
 }  // namespace throwkit::python

@@ -34,3 +34,22 @@ def setup():
 @pytest.fixture(scope="module")
 def planner(setup):
     return throwkit.Planner(setup)
+
+
+# A coarse BRT (270 landing samples instead of 2160) so that a setup flying a Python model builds
+# its BRT in seconds; every other key is configs/panda_ball.yaml's.
+SMALL_BRT = "\nbrt:\n  landing: {positions: 3, speeds: 9, angles: 10}\n"
+
+
+def config_copy(path, directory, extra=""):
+    """The config at `path` copied into `directory` with its relative paths made absolute, plus `extra`."""
+    text = open(path).read().replace("../", SOURCE_DIR + "/")
+    out = os.path.join(str(directory), os.path.basename(path))
+    with open(out, "w") as f:
+        f.write(text + extra)
+    return out
+
+
+@pytest.fixture(scope="session")
+def small_brt_config(tmp_path_factory):
+    return config_copy(CONFIG, tmp_path_factory.mktemp("cfg"), SMALL_BRT)

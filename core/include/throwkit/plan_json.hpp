@@ -45,6 +45,32 @@ nlohmann::json rejections_json(const std::vector<RejectionCount>& rejections);
 /// samples). Numbers are rounded (docs/output-format.md lists each field's precision).
 nlohmann::json plan_json(const ThrowPlan& plan, const Setup& setup);
 
+/// A plan read back from its JSON (plan_from_json): the ThrowPlan and what only the JSON holds.
+/// The trajectory is rebuilt from the samples, one constant-jerk piece per sample interval: it
+/// gives the JSON's values at the sample times (to the printed digit) and is an interpolation
+/// between them (base DoFs: their accelerations are not in the JSON, so they are differences of
+/// the sampled velocities). The box yaw is not in the JSON and reads as 0.
+struct PlanDocument {
+  ThrowPlan plan;
+  std::string schema_version;
+  std::vector<std::string> joint_names;
+  int arm_dofs = 0;        ///< joint_names without base_x, base_y
+  nlohmann::json source;   ///< the document as read
+};
+
+/// Reads a plan JSON (schema_version 1.x, as plan_json writes it; implemented in
+/// plan_json_read.cpp). Throws throwkit::Error naming `where` and the key path (e.g.
+/// "release.window[1]") for malformed JSON, a missing key, a wrong type or length, an unknown
+/// status/stage/quantity name, values that contradict each other, or another major version.
+PlanDocument plan_from_json(const std::string& text, const std::string& where = "plan JSON");
+
+/// The plan JSON of a document read back, written by plan_json(doc.plan, setup), with the fields
+/// that were computed from unrounded values taken from the document (tool_path, flight,
+/// release.speed, release.window_covers_required, trajectory.release_index): recomputing them
+/// from the rounded values read can move their last digit. Throws if the setup's joints are not
+/// the document's.
+nlohmann::json plan_json(const PlanDocument& doc, const Setup& setup);
+
 /// Writes the sampled trajectory (every plan.dt) as CSV with a header row: t, then one position
 /// column per joint named as joint_names(robot), then one velocity column per joint named
 /// "<joint>_qd". Throws throwkit::Error if the file cannot be written (written via tmp + rename).

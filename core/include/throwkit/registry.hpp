@@ -9,8 +9,13 @@
 // each kind is one interface. Code that needs "a plugin that can do X" asks for the interface
 // (create_first) and reads the instance's capabilities(), never the alias text.
 //
-// Thread-safety: loading and instantiating lock the registry, so several threads may create
-// plugins at once; errors() must not be read while another thread loads libraries.
+// Besides libraries, in-process factories may be registered at run time (register_factory), e.g.
+// a flight model written in Python by the bindings; they are listed and created like the others.
+//
+// Thread-safety: loading, registering and instantiating lock the registry, so several threads may
+// create plugins at once (a factory is called without the lock held); errors() must not be read
+// while another thread loads libraries.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -72,7 +77,27 @@ class PluginRegistry {
   template <class T>
   static const char* interface_name();
 
+  /// Registers an in-process plugin of interface T under `alias` ("<kind>/<name>", the kind
+  /// matching T, e.g. "flight/py_drag"): create<T>(alias) then returns factory()'s new instance.
+  /// `origin` is what plugins() reports as its library and class ("python:mymodule.MyDrag").
+  /// With `replace`, an alias an earlier register_factory call took is replaced (a library's alias
+  /// never is). Throws throwkit::Error naming the alias when it has no "<kind>/" prefix of T's
+  /// kind, is taken, or the factory is empty. A factory must be callable from any thread.
+  template <class T>
+  void register_factory(const std::string& alias, std::function<std::shared_ptr<T>()> factory,
+                        const std::string& origin, bool replace = false) {
+    if (!factory) throw_empty_factory(alias);
+    register_raw(alias, interface_name<T>(),
+                 [f = std::move(factory)]() -> std::shared_ptr<Plugin> { return f(); }, origin, replace);
+  }
+  /// Removes an alias added by register_factory; false when there is none (library aliases stay).
+  bool unregister_factory(const std::string& alias);
+
  private:
+  using RawFactory = std::function<std::shared_ptr<Plugin>()>;
+  void register_raw(const std::string& alias, const std::string& iface, RawFactory factory,
+                    const std::string& origin, bool replace);
+  [[noreturn]] static void throw_empty_factory(const std::string& alias);
   std::shared_ptr<Plugin> create_raw(const std::string& alias, const std::string& iface) const;
   std::string first_implementing(const std::string& iface) const;
   struct Impl;

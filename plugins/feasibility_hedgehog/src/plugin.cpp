@@ -12,6 +12,7 @@
 // Thread-safety: after configure(), propose() may be called from several threads at once: the
 // hedgehog and the match table are immutable, and each call takes a match workspace from the
 // instance's pool (one is allocated per concurrent caller, then reused).
+#include <limits>
 #include <mutex>
 
 #include "throwkit/feasibility.hpp"
@@ -45,6 +46,30 @@ class HedgehogFeasibility : public FeasibilityChecker {
     table_ = prepare_match(*hh_, *robot_, mp_, brt_.get());
   }
   const Hedgehog& hedgehog() const { return *hh_; }
+  /// The hedgehog as plain data: axes z, phi, gamma; per cell v_max and its fastest configuration.
+  std::shared_ptr<const FeasibilityTable> table() const override {
+    if (!hh_) return nullptr;
+    const HedgehogParams& p = hh_->params();
+    auto t = std::make_shared<FeasibilityTable>();
+    t->name = "velocity_hedgehog";
+    t->axis_names = {"z", "phi", "gamma"};
+    t->axes.resize(3);
+    for (int i = 0; i < p.nz(); ++i) t->axes[0].push_back(p.z_at(i));
+    for (int i = 0; i < p.nphi(); ++i) t->axes[1].push_back(p.phi_at(i));
+    for (int i = 0; i < p.ngamma(); ++i) t->axes[2].push_back(p.gamma_at(i));
+    t->value_name = "max_speed";
+    t->dof = hh_->dof();
+    t->value.resize(static_cast<std::size_t>(p.cells()));
+    t->q.assign(static_cast<std::size_t>(p.cells()) * t->dof, std::numeric_limits<double>::quiet_NaN());
+    for (int c = 0; c < p.cells(); ++c) {  // cell_index is C order over (z, phi, gamma)
+      t->value[c] = hh_->v_max(c);
+      const auto entries = hh_->cell(c);
+      if (entries.empty()) continue;
+      const auto q = hh_->q(entries.front());  // fastest first
+      for (int k = 0; k < t->dof; ++k) t->q[static_cast<std::size_t>(c) * t->dof + k] = q[k];
+    }
+    return t;
+  }
 
  private:
   ProposalResult do_propose(const ThrowQuery& query) const override {
