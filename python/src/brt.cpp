@@ -7,6 +7,7 @@
 #include "throwkit/brt.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/setup.hpp"
+#include "throwkit/yaml_reader.hpp"
 
 namespace py = pybind11;
 
@@ -28,6 +29,15 @@ void bind_brt(py::module_& m, py::class_<Setup, std::shared_ptr<Setup>>& setup) 
       .def("required_speed", &Brt::required_speed, py::arg("r"), py::arg("z"), py::arg("gamma"),
            "Release speed from offset (r, z) (m; r <= 0, z above the opening) at pitch gamma (rad) that lands at the "
            "centre of the opening");
+
+  m.def("build_brt", [](const std::shared_ptr<Setup>& s, bool cache, bool progress) {
+    if (!s) throw Error("build_brt: setup is None");
+    if (!s->flight) throw Error("build_brt: the setup " + s->config.file + " has no flight model");
+    py::gil_scoped_release nogil;
+    const BrtParams p = load_brt_params(YamlReader(s->config.brt, s->config.file, "brt"), s->object, s->config.env);
+    return std::const_pointer_cast<Brt>(build_or_load_brt(*s->flight, p, cache ? s->config.cache_dir : std::string(), progress));
+  }, py::arg("setup"), py::arg("cache") = true, py::arg("progress") = false,
+        "Builds the setup's BRT anew (cache=False) or loads it from the cache (flying the setup's flight model)");
 
   setup.def("brt", [](const std::shared_ptr<Setup>& s) {
     std::shared_ptr<const Brt> b = s->brt;

@@ -15,7 +15,7 @@ import json as _json
 
 from . import _throwkit
 from ._throwkit import (Brt, EffectorCommand, Error, FlightParams, FlightPlugin, HedgehogTable, ObjectState, Plan,
-                        Planner, PlanStatus, Release, RequiredSpeed, Setup, SimulationResult, make_flight_model,
+                        Planner, PlanStatus, Release, RequiredSpeed, Setup, SimulationResult, build_brt, make_flight_model,
                         simulate, unregister_flight_model)
 
 _CLASSES = (Brt, EffectorCommand, Error, FlightParams, FlightPlugin, HedgehogTable, ObjectState, Plan, Planner,
@@ -25,7 +25,7 @@ for _cls in _CLASSES:
 
 __all__ = ["Brt", "EffectorCommand", "Error", "FlightModel", "FlightParams", "FlightPlugin", "HedgehogTable",
            "ObjectState", "Plan", "Planner", "PlanStatus", "Release", "RequiredSpeed", "Setup", "SimulationResult",
-           "make_flight_model", "plugins", "register_flight_model", "simulate", "unregister_flight_model"]
+           "build_brt", "make_flight_model", "plugins", "register_flight_model", "simulate", "unregister_flight_model"]
 
 
 def plugins():
