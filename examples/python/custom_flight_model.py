@@ -5,7 +5,7 @@ plot compares its predicted flight with the library's flight/drag (constant C_d)
 release.
 
     PYTHONPATH=<build>/python /usr/bin/python3 examples/python/custom_flight_model.py \
-        [--config configs/panda_ball.yaml] [--cd-slope 0.05] [--out custom_flight.png]
+        [--config configs/panda_ball.yaml] [--cd-slope 0.5] [--out custom_flight.png]
 """
 import argparse
 import math
@@ -51,15 +51,15 @@ class SpeedDependentDrag(throwkit.FlightModel):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--config", default="configs/panda_ball.yaml")
-    ap.add_argument("--target", help="x,y,z (m); default: the config's default target")
-    ap.add_argument("--cd-slope", type=float, default=0.05, help="growth of C_d per m/s of speed")
+    ap.add_argument("--target", default="1.2,0.0,-0.2", help="x,y,z (m), arm base frame")
+    ap.add_argument("--cd-slope", type=float, default=0.5, help="growth of C_d per m/s of speed")
     ap.add_argument("--out", default="custom_flight.png")
     a = ap.parse_args()
 
     throwkit.register_flight_model("flight/speed_drag", SpeedDependentDrag, replace=True)
     setup = throwkit.Setup.from_config(a.config, progress=True, flight="flight/speed_drag",
                                        flight_params={"cd_slope": a.cd_slope})
-    target = tuple(float(v) for v in a.target.split(",")) if a.target else tuple(setup.default_target)
+    target = tuple(float(v) for v in a.target.split(","))
     plan = throwkit.Planner(setup).plan(target=target)
     if not plan.feasible:
         print(f"infeasible ({plan.status.name}): {plan.reason}", file=sys.stderr)
@@ -68,6 +68,9 @@ def main():
     release = throwkit.ObjectState(plan.release.position, plan.release.velocity)
     n = len(plan.predicted_flight)
     constant = ref.sample(release, 0.01, n - 1)[:, :3]
+    # Where the constant-C_d model would land the same release (crossing the opening height).
+    t_ref = ref.time_to_height(release, target[2])
+    miss = np.linalg.norm(ref.propagate(release, t_ref).p[:2] - plan.predicted_landing[:2]) if t_ref > 0 else math.nan
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     r = lambda p: np.hypot(p[:, 0] - p[0, 0], p[:, 1] - p[0, 1])  # noqa: E731 (distance along the throw)
@@ -77,7 +80,7 @@ def main():
     ax.set_xlabel("distance from release (m)")
     ax.set_ylabel("z (m)")
     ax.set_title(f"planned with a Python flight model: release {np.linalg.norm(plan.release.velocity):.3f} m/s "
-                 f"at t = {plan.release.time:.3f} s", fontsize=9)
+                 f"at t = {plan.release.time:.3f} s;\nconstant C_d would land {1000 * miss:.1f} mm away", fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(a.out, dpi=90)
