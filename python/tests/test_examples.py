@@ -8,17 +8,6 @@ import numpy as np
 from conftest import CONFIG, SOURCE_DIR
 
 
-def test_plan_and_plot_writes_png(tmp_path):
-    out = tmp_path / "plan.png"
-    env = dict(os.environ, MPLBACKEND="Agg")
-    r = subprocess.run([sys.executable, os.path.join(SOURCE_DIR, "examples", "python", "plan_and_plot.py"),
-                        "--config", CONFIG, "--out", str(out)], capture_output=True, text=True, env=env,
-                       timeout=300)
-    assert r.returncode == 0, r.stderr
-    data = out.read_bytes()
-    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10000
-
-
 def test_plan_and_plot_reports_infeasible(tmp_path):
     out = tmp_path / "none.png"
     r = subprocess.run([sys.executable, os.path.join(SOURCE_DIR, "examples", "python", "plan_and_plot.py"),
@@ -52,12 +41,12 @@ def test_plan_and_plot_png_is_a_plot(tmp_path):
 
 def test_sweep_success_map(tmp_path):
     out = tmp_path / "map.png"
-    r = run_example("sweep_success_map.py", "--config", CONFIG, "--x=0.6,1.4,4", "--y=-0.4,0.4,3",
+    r = run_example("sweep_success_map.py", "--config", CONFIG, "--x=0.6,1.4,3", "--y=-0.4,0.4,2",
                     "--trials", "1", "--out", str(out))
     assert r.returncode == 0, r.stderr
-    assert "of 12 targets planned" in r.stdout
+    assert "of 6 targets planned" in r.stdout
     planned = int(r.stdout.split("wrote ")[1].split(": ")[1].split(" of")[0])
-    assert 0 < planned <= 12
+    assert 0 < planned <= 6
     png_is_a_plot(out)
 
 

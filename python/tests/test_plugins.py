@@ -6,7 +6,10 @@ from conftest import cli_json
 def test_plugins_match_cli():
     code, j = cli_json("plugins", "--json")
     assert code == 0
-    mine = throwkit.plugins()
+    listed = throwkit.plugins()
+    # Python flight models registered by other tests in this process are listed only here.
+    mine = [p for p in listed if not p["library"].startswith("python:")]
+    assert all(p["kind"] == "flight" for p in listed if p not in mine)
     assert mine == j["plugins"]
     aliases = {p["alias"] for p in mine}
     assert {"flight/gravity", "effector/finger"} <= aliases

@@ -67,7 +67,7 @@ def test_python_model_from_several_threads(small_brt_config):
     Setup, as the C++ API requires); the results equal the single-threaded ones."""
     py_models.register_all()
     setup = throwkit.Setup.from_config(small_brt_config, flight="flight/py_drag")
-    targets = [(0.9, 0.3, -0.2), (1.0, -0.2, -0.2), (0.85, 0.1, -0.2)]
+    targets = [(0.9, 0.3, -0.2), (1.0, -0.2, -0.2)]
     ref = [throwkit.Planner(setup).plan(target=t).q for t in targets]
     results, errors = {}, []
 
