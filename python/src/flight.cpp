@@ -161,6 +161,9 @@ class PyFlight : public FlightModel {
       return f();
     } catch (py::error_already_set& e) {
       if (e.matches(PyExc_KeyboardInterrupt)) throw Error(name() + ": " + method + ": interrupted (KeyboardInterrupt)");
+      // A throwkit.Error (params.fail, a library call) already names what is wrong: pass it on.
+      if (e.matches(py::module_::import("throwkit._throwkit").attr("Error")))
+        throw Error(py::str(e.value()).cast<std::string>());
       throw Error(name() + ": " + method + ": " + e.what());
     } catch (const py::cast_error& e) {
       throw Error(name() + ": " + method + ": " + e.what());
