@@ -2,7 +2,8 @@
 (the same table, to the last printed digit) and against an independent recomputation of some
 cells: the tool Jacobian by central finite differences of the library's forward kinematics and the
 largest speed along the cell direction within the joint velocity limits by scipy's LP solver
-(DESIGN.md: the LP the closed form replaces), capped at the Cartesian speed limit."""
+(DESIGN.md: the LP the closed form replaces; skipped without scipy) and by the zonotope closed form
+written here in numpy, capped at the Cartesian speed limit."""
 import gc
 import math
 
@@ -12,7 +13,10 @@ import pytest
 import throwkit
 from conftest import CONFIG, cli_json
 
-scipy_optimize = pytest.importorskip("scipy.optimize")
+try:
+    import scipy.optimize as scipy_optimize
+except ImportError:  # Debian's python3-scipy; without it the closed form below is the oracle
+    scipy_optimize = None
 
 # Panda joint velocity limits (rad/s): /work/shared/facts/robot_object_facts.md, joint limits table,
 # source [FD] (Franka datasheet); the same values as the <limit velocity> of robots/panda/panda.urdf.
@@ -62,6 +66,20 @@ def fd_jacobian(setup, q, h=1e-6):
     return J
 
 
+def zonotope_max_speed(J, u):
+    """The zonotope {J qd : |qd_i| <= QD_MAX_i} along u (DESIGN.md): min over generator pairs
+    (i, j) with n = J_i x J_j, n.u != 0 of sum_k QD_MAX_k |n.J_k| / |n.u| (written here from the
+    geometry, not from the library's code)."""
+    best = math.inf
+    for i in range(J.shape[1]):
+        for j in range(i + 1, J.shape[1]):
+            n = np.cross(J[:, i], J[:, j])
+            nu = abs(n @ u)
+            if nu > 1e-12 * np.linalg.norm(n):
+                best = min(best, np.sum(QD_MAX * np.abs(n @ J)) / nu)
+    return best
+
+
 def lp_max_speed(J, u):
     """max s such that J qd = s u with |qd_i| <= QD_MAX_i (variables qd, s)."""
     n = J.shape[1]
@@ -85,9 +103,11 @@ def test_cells_against_fd_jacobian_and_lp(setup, table):
         theta = math.atan2(p[1], p[0])
         phi, gamma = table.phi[ip], table.gamma[ig]
         u = np.array([math.cos(gamma) * math.cos(theta + phi), math.cos(gamma) * math.sin(theta + phi), math.sin(gamma)])
-        v = lp_max_speed(fd_jacobian(setup, q), u)
-        expect = min(v, cap) if cap > 0 else v
-        assert table.max_speed[iz, ip, ig] == pytest.approx(expect, rel=1e-6), (iz, ip, ig, v)
+        J = fd_jacobian(setup, q)
+        oracles = [zonotope_max_speed(J, u)] + ([lp_max_speed(J, u)] if scipy_optimize else [])
+        for v in oracles:
+            expect = min(v, cap) if cap > 0 else v
+            assert table.max_speed[iz, ip, ig] == pytest.approx(expect, rel=1e-6), (iz, ip, ig, oracles)
 
 
 def test_arrays_survive_the_setup():
