@@ -128,3 +128,28 @@ def test_arrays_are_copies_that_survive_the_plan_and_planner():
     np.testing.assert_array_equal(q, q_ref)
     np.testing.assert_array_equal(t, t_ref)
     np.testing.assert_array_equal(flight, f_ref)
+
+
+@pytest.mark.parametrize("name", ["panda_pneumatic_pollen.yaml", "kairos_panda_ball.yaml"])
+def test_other_configs_match_cli_json(name):
+    """The pneumatic tool and the mobile base: the bindings' plan JSON is the CLI's, and the
+    arrays are within half a unit of its last printed digit (base columns from trajectory.base)."""
+    import os
+    cfg = os.path.join(SOURCE_DIR, "configs", name)
+    s = throwkit.Setup.from_config(cfg)
+    p = throwkit.Planner(s).plan(target=tuple(s.default_target))
+    code, j = cli_json("plan", "--config", cfg, "--json")
+    assert code == 0 and p.feasible, p.reason
+    mine = json.loads(p.to_json())
+    for d in (mine, j):
+        d.pop("timing_ms", None)
+    assert mine == j
+    tr = j["trajectory"]
+    arm = len(tr["q"][0])
+    np.testing.assert_allclose(p.q[:, :arm], tr["q"], rtol=0, atol=HALF_DIGIT)
+    if "base" in tr:
+        np.testing.assert_allclose(p.q[:, arm:], tr["base"], rtol=0, atol=HALF_DIGIT)
+        np.testing.assert_allclose(p.qd[:, arm:], tr["base_qd"], rtol=0, atol=HALF_DIGIT)
+    if p.effector_command.kind == "pneumatic_push":
+        assert p.effector_command.pressure_bar == pytest.approx(j["pneumatic"]["pressure_bar"], abs=0.5e-4)
+        np.testing.assert_allclose(p.effector_command.tool_pose, j["pneumatic"]["tool_pose"], rtol=0, atol=HALF_DIGIT)
