@@ -72,3 +72,19 @@ foreach(mode deb move)
   set_tests_properties(${name} PROPERTIES TIMEOUT 1800 LABELS package
     ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
 endforeach()
+
+# The viewer in headless Chromium with software WebGL (tests/viewer/check_viewer.py): pages of a
+# planned and a simulated throw, no JavaScript error, robot, box and object drawn. And the plan
+# plot's SVG (tests/viewer/check_plots.py): both views, limit lines, legends, nice ticks.
+if(THROWKIT_SYSTEM_PYTHON3)
+  add_test(NAME viewer_browser
+    COMMAND ${THROWKIT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/check_viewer.py $<TARGET_FILE:throwkit>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/viewer_test)
+  set_tests_properties(viewer_browser PROPERTIES TIMEOUT 240 SKIP_RETURN_CODE 77 LABELS viewer
+    ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
+  add_test(NAME plot_svg
+    COMMAND ${THROWKIT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/check_plots.py $<TARGET_FILE:throwkit>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/plot_test)
+  set_tests_properties(plot_svg PROPERTIES TIMEOUT 240 LABELS viewer
+    ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
+endif()

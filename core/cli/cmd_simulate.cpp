@@ -1,6 +1,8 @@
 // `throwkit simulate`: plan one throw, then execute it in the simulator (the config's
 // plugins.simulator, else the first simulator plugin loaded) over seeded perturbed trials. Exit 0
 // when the plan was simulated (whatever the success rate), 2 infeasible, 1 malformed input.
+// --record FILE: the first trial again, recorded every --record-period s (the simulation record,
+// schema/sim_record.schema.json), for `throwkit view PLAN --sim FILE` and for analysis.
 #include <cmath>
 
 #include "command.hpp"
@@ -9,12 +11,14 @@
 #include "throwkit/planner.hpp"
 #include "throwkit/setup.hpp"
 #include "throwkit_apps/sim_trials.hpp"
+#include "throwkit_apps/viewer.hpp"
 
 namespace throwkit::cli {
 namespace {
 
 struct SimulateArgs {
-  std::string config = "configs/panda_ball.yaml", target, state;
+  std::string config = "configs/panda_ball.yaml", target, state, record;
+  double record_period = 0.01;
   int trials = 1;
   std::uint64_t seed = 1;
   bool json = false, nominal = false, details = false;
@@ -33,6 +37,10 @@ CommandRegistration reg_simulate(45, [](CLI::App& app) {
   cmd->add_flag("--nominal", a->nominal, "No perturbations (every trial is the nominal one)");
   cmd->add_flag("--details", a->details, "With --json: every trial's perturbation and outcome");
   cmd->add_flag("--json", a->json, "Print the result as JSON");
+  cmd->add_option("--record", a->record, "Write the first trial's simulated motion (arm, object, box) to this JSON file")
+      ->check(non_empty());
+  cmd->add_option("--record-period", a->record_period, "Sampling period of --record (s)")
+      ->capture_default_str()->check(finite_in(0.001, 1.0));
   cmd->callback([a] {
     Config cfg = load_config(a->config);
     const Eigen::Vector3d target = target_or_default(a->target, cfg);
@@ -52,6 +60,12 @@ CommandRegistration reg_simulate(45, [](CLI::App& app) {
         plan, setup->object.release_delay_min, setup->object.release_delay_max);
     model.enabled = !a->nominal;
     experiments::TrialSummary s = experiments::run_trials(*sim, plan, model, a->trials, a->seed, !a->json);
+    if (!a->record.empty()) {
+      const SimPerturbation& p0 = s.results[0].perturbation;
+      const SimOutcome rec = sim->simulate(plan, p0, SimRecordOptions{a->record_period});
+      viewer::write_text_file(a->record, viewer::sim_record_json(*setup, plan, rec, p0, sim->alias()).dump() + "\n");
+      if (!a->json) std::cout << "recorded trial 1 (" << rec.recording.t.size() << " samples) in " << a->record << "\n";
+    }
     if (a->json) {
       nlohmann::json j = {{"schema_version", kOutputSchemaVersion},
                           {"feasible", true},

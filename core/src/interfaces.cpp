@@ -86,13 +86,19 @@ ThrowPlan EndEffector::do_plan_static_release(const Setup&, const ThrowQuery&, c
   throw Error("effector plugin '" + alias() + "' declares static_release but does not implement it");
 }
 
-SimOutcome Simulator::simulate(const ThrowPlan& plan, const SimPerturbation& p) const {
+SimOutcome Simulator::simulate(const ThrowPlan& plan, const SimPerturbation& p,
+                               const SimRecordOptions& record) const {
   if (!plan.feasible) throw Error("simulator '" + alias() + "': cannot execute an infeasible plan");
   if (!(p.mass_scale > 0) || !(p.drag_scale >= 0) || !std::isfinite(p.mass_scale) ||
       !std::isfinite(p.drag_scale))
     throw Error("simulator '" + alias() + "': mass_scale must be > 0 and drag_scale >= 0");
   require_finite(p.box_offset, "simulator perturbation box_offset");
-  return do_simulate(plan, p);
+  if (!(record.period >= 0) || !std::isfinite(record.period))
+    throw Error("simulator '" + alias() + "': record period must be >= 0 s and finite, got " +
+                std::to_string(record.period));
+  if (record.period > 0 && !capabilities().recording)
+    throw Error("simulator '" + alias() + "' cannot record a run (capabilities().recording is false)");
+  return do_simulate(plan, p, record);
 }
 
 }  // namespace throwkit

@@ -204,6 +204,7 @@ struct MujocoWorld::Impl {
     TargetBox box;              ///< true box
     double t_max = 0;
     bool trace = false;
+    double record_period = 0;   ///< s; > 0: fill RunReport::outcome.recording
   };
   RunReport run(const Run& r, const SimPerturbation& p) const;
 
@@ -221,6 +222,8 @@ struct MujocoWorld::Impl {
   /// largest arm tracking error so far in max_track.
   void control(const mjModel* m, mjData* d, const Run& r, double t, Eigen::VectorXd& qr, Eigen::VectorXd& qdr,
                Eigen::VectorXd& qddr, Eigen::VectorXd& a, std::vector<mjtNum>& M, double& max_track) const;
+  /// Appends the current controlled joints and object pose to rep.outcome.recording.
+  void record(const mjData* d, bool released, RunReport& rep) const;
   /// The outcome once the stepping has ended: rest, landing, in-box verdict and reason.
   void conclude(const mjData* d, const Run& r, RunReport& rep, double max_track) const;
 };
@@ -477,6 +480,14 @@ RunReport MujocoWorld::Impl::run(const Run& r, const SimPerturbation& p) const {
     rep.release_velocity = s0.v;
     rep.release_orientation = s0.q;
   }
+  if (r.record_period > 0) {
+    SimRecording& rec = rep.outcome.recording;
+    rec.period = r.record_period;
+    rec.box = r.box;
+    rec.box_depth = env.box_depth;
+    record(d, released, rep);
+  }
+  double next_record = r.record_period;
   Eigen::Vector3d prev_p = s0.p;
   double rest_t = 0;
   double max_track = 0;
@@ -506,6 +517,10 @@ RunReport MujocoWorld::Impl::run(const Run& r, const SimPerturbation& p) const {
         ++rep.robot_world_contacts;
         break;
       }
+    }
+    if (r.record_period > 0 && d->time >= next_record - 0.5 * dt) {
+      record(d, released, rep);
+      next_record += r.record_period;
     }
     if (!released) continue;
     const Eigen::Vector3d pos(d->qpos + object_qpos), vel(d->qvel + object_dof),
@@ -635,8 +650,25 @@ void MujocoWorld::Impl::control(const mjModel* m, mjData* d, const Run& r, doubl
   }
 }
 
+void MujocoWorld::Impl::record(const mjData* d, bool released, RunReport& rep) const {
+  SimRecording& rec = rep.outcome.recording;
+  const int n = static_cast<int>(ctrl_qpos.size());
+  Eigen::VectorXd q(n);
+  for (int i = 0; i < n; ++i) q[i] = d->qpos[ctrl_qpos[i]];
+  rec.t.push_back(d->time);
+  rec.q.push_back(q);
+  rec.object_position.emplace_back(d->qpos + object_qpos);
+  rec.object_orientation.push_back(mj_quat(d->qpos + object_qpos + 3));
+  rec.released.push_back(released ? 1 : 0);
+}
+
 void MujocoWorld::Impl::conclude(const mjData* d, const Run& r, RunReport& rep, double max_track) const {
   SimOutcome& out = rep.outcome;
+  SimRecording& rec = out.recording;
+  if (r.record_period > 0) {
+    if (rec.t.empty() || rec.t.back() < d->time - 1e-9) record(d, rep.released, rep);  // the last state
+    rec.release_time = rep.released ? rep.release_time : -1;
+  }
   rep.end_time = d->time;
   out.ok = true;
   out.max_tracking_error = max_track;
@@ -672,14 +704,15 @@ MujocoWorld::MujocoWorld(const RobotModel& robot, const ObjectModel& object,
 
 MujocoWorld::~MujocoWorld() = default;
 
-RunReport MujocoWorld::run_plan(const ThrowPlan& plan, const SimPerturbation& p,
-                                bool trace) const {
+RunReport MujocoWorld::run_plan(const ThrowPlan& plan, const SimPerturbation& p, bool trace,
+                                double record_period) const {
   const Impl& w = *impl_;
   Impl::Run r;
   r.traj = &plan.trajectory;
   r.box = plan.box;
   r.box.center += p.box_offset;
   r.trace = trace;
+  r.record_period = record_period;
   const ReleaseCommand& c = plan.command;
   const double delay = p.release_delay >= 0 ? p.release_delay : c.expected_delay;
   if (!std::isfinite(c.command_time) || !std::isfinite(delay))

@@ -94,8 +94,10 @@ class MujocoWorld {
   MujocoWorld& operator=(const MujocoWorld&) = delete;
 
   /// Executes a plan (finger_open or pneumatic_push). Thread-safe: every call works on its own
-  /// copy of the compiled model (m->eq_active is model-wide in MuJoCo 2.2.2).
-  RunReport run_plan(const ThrowPlan& plan, const SimPerturbation& p, bool trace = false) const;
+  /// copy of the compiled model (m->eq_active is model-wide in MuJoCo 2.2.2). record_period > 0
+  /// (s) fills outcome.recording (every period from t = 0, and the last state).
+  RunReport run_plan(const ThrowPlan& plan, const SimPerturbation& p, bool trace = false,
+                     double record_period = 0) const;
 
   /// The object alone, free from t = 0 in state s0 (arm held still at its limits' midpoint),
   /// for `duration` seconds or until it comes to rest; `box` is where the target box stands.

@@ -41,13 +41,15 @@ class MujocoSimulator : public Simulator {
     c.finger_release = true;
     c.pneumatic_release = true;
     c.perturbations = true;
+    c.recording = true;
     return c;
   }
 
  private:
-  SimOutcome do_simulate(const ThrowPlan& plan, const SimPerturbation& p) const override {
+  SimOutcome do_simulate(const ThrowPlan& plan, const SimPerturbation& p,
+                         const SimRecordOptions& record) const override {
     if (!world_) throw Error("sim/mujoco: simulate() called before configure()");
-    return world_->run_plan(plan, p).outcome;
+    return world_->run_plan(plan, p, false, record.period).outcome;
   }
   std::shared_ptr<const mujoco_sim::MujocoWorld> world_;
 };

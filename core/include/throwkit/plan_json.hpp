@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "throwkit/plan.hpp"
+#include "throwkit/plan_plot.hpp"
 
 namespace throwkit {
 
@@ -50,9 +51,6 @@ nlohmann::json plan_json(const ThrowPlan& plan, const Setup& setup);
 /// "<joint>_qd". Throws throwkit::Error if the file cannot be written (written via tmp + rename).
 void write_trajectory_csv(const ThrowPlan& plan, const RobotModel& robot, const std::string& file);
 
-/// SVG figure: joint positions and velocities over time (release marked) and the object's flight
-/// in the throwing plane with the box.
-void write_plan_svg(const ThrowPlan& plan, const RobotModel& robot, const FlightModel& flight,
-                    const std::string& file);
+// write_plan_svg (the plan plot) is declared in throwkit/plan_plot.hpp.
 
 }  // namespace throwkit

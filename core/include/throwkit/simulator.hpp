@@ -2,7 +2,10 @@
 // Simulator: executes a ThrowPlan in a world and reports where the object came to rest. Used by
 // the bench harness and tests; a simulator must not use throwkit's own flight models.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "throwkit/plan.hpp"
 #include "throwkit/plugin.hpp"
@@ -13,6 +16,7 @@ struct SimulatorCapabilities {
   bool finger_release = false;
   bool pneumatic_release = false;
   bool perturbations = false;  ///< applies SimPerturbation
+  bool recording = false;      ///< fills SimOutcome::recording when SimRecordOptions asks for it
 };
 
 /// Seeded perturbations of one trial.
@@ -20,6 +24,25 @@ struct SimPerturbation {
   double release_delay = -1;   ///< actual command-to-release delay (s); -1 = the plan's nominal
   Eigen::Vector3d box_offset = Eigen::Vector3d::Zero();  ///< true box minus planned box (m)
   double mass_scale = 1.0, drag_scale = 1.0;
+};
+
+/// What to record of a run (nothing by default).
+struct SimRecordOptions {
+  double period = 0;  ///< sampling period (s) of SimOutcome::recording; 0 = no recording
+};
+
+/// The simulated motion, sampled every `period` s from t = 0 (the plan's clock) to the end of the
+/// run, plus its last state. World frame (the arm base frame, as the plan).
+struct SimRecording {
+  double period = 0;                    ///< s; 0 = nothing recorded
+  std::vector<double> t;                ///< s
+  std::vector<Eigen::VectorXd> q;       ///< controlled joints: the plan's joint vector (arm [+ base x, y])
+  std::vector<Eigen::Vector3d> object_position;     ///< object centre (m)
+  std::vector<Eigen::Quaterniond> object_orientation;
+  std::vector<char> released;           ///< 1 once the object has left the tool
+  TargetBox box;                        ///< the box as simulated (plan box + perturbation), static
+  double box_depth = 0;                 ///< m
+  double release_time = -1;             ///< s; -1 = never released
 };
 
 struct SimOutcome {
@@ -30,15 +53,20 @@ struct SimOutcome {
   Eigen::Vector3d rest = Eigen::Vector3d::Zero();     ///< where it came to rest
   double landing_error = 0;   ///< horizontal distance of landing from the box centre (m)
   double max_tracking_error = 0;  ///< rad
+  SimRecording recording;     ///< empty unless requested (and capabilities().recording)
 };
 
 class Simulator : public Plugin {
  public:
   virtual SimulatorCapabilities capabilities() const = 0;
-  SimOutcome simulate(const ThrowPlan& plan, const SimPerturbation& p = {}) const;
+  /// Throws throwkit::Error for an infeasible plan, bad perturbation values, a record period that
+  /// is negative or not finite, or a recording asked of a simulator that cannot record.
+  SimOutcome simulate(const ThrowPlan& plan, const SimPerturbation& p = {},
+                      const SimRecordOptions& record = {}) const;
 
  private:
-  virtual SimOutcome do_simulate(const ThrowPlan& plan, const SimPerturbation& p) const = 0;
+  virtual SimOutcome do_simulate(const ThrowPlan& plan, const SimPerturbation& p,
+                                 const SimRecordOptions& record) const = 0;
 };
 
 }  // namespace throwkit

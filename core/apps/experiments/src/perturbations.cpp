@@ -13,6 +13,7 @@
 #include "throwkit/progress.hpp"
 #include "throwkit/registry.hpp"
 #include "throwkit/setup.hpp"
+#include "throwkit/svg_plot.hpp"
 #include "throwkit_apps/experiment_range.hpp"
 #include "throwkit_apps/sim_trials.hpp"
 
@@ -62,31 +63,34 @@ void throw_rows(const Simulator& sim, const ThrowPlan& plan, const SimPerturbati
   }
 }
 
+// Mean (bar) and largest (tick) landing error of every perturbation, one row each.
 std::string svg(const PerturbationsResult& c) {
   const auto& rows = perturbation_rows();
-  const int W = 560, rowh = 34, pad = 150, H = 60 + rowh * static_cast<int>(rows.size());
-  double vmax = 0.01;
-  for (const auto& s : c.rows)
-    if (std::isfinite(s.max)) vmax = std::max(vmax, s.max * 100);
-  const double scale = (W - pad - 30) / vmax;
-  std::ostringstream o;
-  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
-    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n"
-    << "<text x='10' y='18' font-weight='bold'>" << c.stem << ": landing error per perturbation (cm; bar = mean, "
-    << "tick = max)</text>\n";
+  const double n = static_cast<double>(rows.size());
+  double vmax = 1;
+  for (const auto& st : c.rows)
+    if (std::isfinite(st.max)) vmax = std::max(vmax, st.max * 100);
+  const double ph = 34 * n;
+  svg::Figure f(700, 150 + ph, c.stem + ": landing error per perturbation");
+  svg::Axes& ax = f.axes(230, 50, 420, ph, 0, vmax * 1.05, 0, n, false, false);
+  svg::nice_range(ax.xlo, ax.xhi);
+  ax.y_ticks = false;
+  ax.frame("", "landing error (cm)", "");
+  std::vector<double> mx, my;
   for (std::size_t r = 0; r < rows.size(); ++r) {
-    const PerturbationStats& s = c.rows[r];
-    const double y = 36 + rowh * r;
-    o << "<text x='10' y='" << y + 16 << "'>" << rows[r].name << " (" << s.in_box << "/" << s.thrown << ")</text>\n";
-    if (std::isfinite(s.mean))
-      o << "<rect x='" << pad << "' y='" << y + 4 << "' width='" << s.mean * 100 * scale << "' height='18' fill='#4a7'/>\n"
-        << "<line x1='" << pad + s.max * 100 * scale << "' x2='" << pad + s.max * 100 * scale << "' y1='" << y
-        << "' y2='" << y + 26 << "' stroke='#c33' stroke-width='2'/>\n"
-        << "<text x='" << pad + s.mean * 100 * scale + 4 << "' y='" << y + 18 << "'>" << fmt(s.mean * 100, 2)
-        << "</text>\n";
+    const PerturbationStats& st = c.rows[r];
+    const double y = n - 0.5 - static_cast<double>(r);
+    f.text(ax.x0 - 8, ax.py(y) + 4, rows[r].name + " (" + std::to_string(st.in_box) + "/" + std::to_string(st.thrown) + ")",
+           11, "end");
+    if (!std::isfinite(st.mean)) continue;
+    ax.hbar(y, st.mean * 100, 0.6, "#4a9a77", r == 0 ? "mean" : "");
+    mx.push_back(st.max * 100);
+    my.push_back(y);
+    ax.text(st.mean * 100, y - 0.15, " " + fmt(st.mean * 100, 2), "start", 10);
   }
-  o << "</svg>\n";
-  return o.str();
+  ax.markers(mx, my, "#d62728", "square", 3, "largest");
+  ax.legend(230, 100 + ph, 2);
+  return f.str();
 }
 
 void write_file(const fs::path& p, const std::string& text) {

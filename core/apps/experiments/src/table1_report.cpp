@@ -7,6 +7,7 @@
 
 #include "throwkit/error.hpp"
 #include "throwkit/format.hpp"
+#include "throwkit/svg_plot.hpp"
 #include "throwkit_apps/table1.hpp"
 
 namespace throwkit::experiments {
@@ -162,78 +163,63 @@ std::string table1_markdown(const std::vector<Table1Row>& rs, const Table1Option
   return md.str();
 }
 
-// Landing points in the true box frame over the box outline; green in the box, red not, outside
-// the view clamped to the border (drawn hollow).
+// Landing points in the true box frame over the box outline (to scale); green in the box, red
+// not; points outside the view are clamped to its border and drawn hollow.
 std::string table1_scatter_svg(const Table1Row& r) {
-  const int W = 520, H = 440, pad = 40;
   Eigen::Vector2d box{0.33, 0.23};
   for (const auto& t : r.throws)
     if (t.simulated) box = t.box_size;
-  const double half_x = std::max(0.4, box.x()), half_y = half_x * (H - 2 * pad) / (W - 2 * pad);
-  auto px = [&](double x) { return pad + (x + half_x) / (2 * half_x) * (W - 2 * pad); };
-  auto py = [&](double y) { return H - pad - (y + half_y) / (2 * half_y) * (H - 2 * pad); };
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(1);
-  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' font-family='sans-serif' "
-    << "font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
-  s << "<text x='" << pad << "' y='20'>" << r.stem << ": landing points in the box frame (" << r.successes << "/"
-    << r.simulated << " in box)</text>\n";
-  s << "<rect x='" << pad << "' y='" << pad << "' width='" << W - 2 * pad << "' height='" << H - 2 * pad
-    << "' fill='none' stroke='#ccc'/>\n";
-  s << "<rect x='" << px(-box.x() / 2) << "' y='" << py(box.y() / 2) << "' width='" << px(box.x() / 2) - px(-box.x() / 2)
-    << "' height='" << py(-box.y() / 2) - py(box.y() / 2) << "' fill='#eef' stroke='black' stroke-width='2'/>\n";
-  s << "<line x1='" << px(0) << "' y1='" << pad << "' x2='" << px(0) << "' y2='" << H - pad
-    << "' stroke='#ddd'/>\n<line x1='" << pad << "' y1='" << py(0) << "' x2='" << W - pad << "' y2='" << py(0)
-    << "' stroke='#ddd'/>\n";
+  const double half_x = std::max(0.4, box.x()), half_y = half_x * 0.75;
+  svg::Figure f(640, 560, r.stem + ": landing points in the box frame (" + std::to_string(r.successes) + " / " +
+                              std::to_string(r.simulated) + " in the box)");
+  svg::Axes& ax = f.axes(80, 60, 520, 390, -half_x, half_x, -half_y, half_y, true);
+  ax.frame("landing points relative to the box centre", "x along the box length (m)", "y across the box (m)");
+  ax.polygon({-box.x() / 2, box.x() / 2, box.x() / 2, -box.x() / 2}, {-box.y() / 2, -box.y() / 2, box.y() / 2, box.y() / 2},
+             svg::Style("#222", 2, "", "#e8eefc"),
+             "box opening " + fmt(box.x(), 2) + " x " + fmt(box.y(), 2) + " m");
+  std::vector<double> xi, yi, xo, yo, xc, yc;
   for (const auto& t : r.throws) {
     if (!t.simulated || !t.sim_ok) continue;
-    const double x = std::clamp(t.landing_box.x(), -half_x, half_x), y = std::clamp(t.landing_box.y(), -half_y, half_y);
-    const bool clamped = x != t.landing_box.x() || y != t.landing_box.y();
-    const char* col = t.in_box ? "#2a2" : "#d22";
-    s << "<circle cx='" << px(x) << "' cy='" << py(y) << "' r='3' fill='" << (clamped ? "none" : col) << "' stroke='"
-      << col << "'/>\n";
+    const double x = std::clamp(t.landing_box.x(), ax.xlo, ax.xhi), y = std::clamp(t.landing_box.y(), ax.ylo, ax.yhi);
+    if (x != t.landing_box.x() || y != t.landing_box.y()) {
+      xc.push_back(x);
+      yc.push_back(y);
+    } else {
+      (t.in_box ? xi : xo).push_back(x);
+      (t.in_box ? yi : yo).push_back(y);
+    }
   }
-  s << "<text x='" << pad << "' y='" << H - 12 << "'>x along the box length, y across (view +-" << std::setprecision(2)
-    << half_x << " m; hollow = outside the view). Box " << box.x() << " x " << box.y() << " m.</text>\n</svg>\n";
-  return s.str();
+  ax.markers(xi, yi, "#2ca02c", "circle", 3, "in the box");
+  ax.markers(xo, yo, "#d62728", "circle", 3, "missed");
+  if (!xc.empty()) ax.markers(xc, yc, "#d62728", "ring", 3.5, "missed, outside the view (at its border)");
+  ax.legend(80, 505, 3);
+  return f.str();
 }
 
 // Every target at (distance, height): green in the box, red missed, grey cross infeasible.
 std::string table1_map_svg(const Table1Row& r) {
-  const int W = 520, H = 360, pad = 50;
   double dlo = r.range.distance_min, dhi = r.range.distance_max;
-  if (dhi - dlo < 1e-6) {
-    dlo -= 0.1;
-    dhi += 0.1;
-  }
-  auto px = [&](double d) { return pad + (d - dlo) / (dhi - dlo) * (W - 2 * pad); };
-  auto py = [&](double h) { return H - pad - (h - r.range.height_min) / (r.range.height_max - r.range.height_min) * (H - 2 * pad); };
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(1);
-  s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' font-family='sans-serif' "
-    << "font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
-  s << "<text x='" << pad << "' y='20'>" << r.stem << ": success over distance x height (green in box, red miss, "
-    << "grey x infeasible)</text>\n";
-  s << "<rect x='" << pad << "' y='" << pad << "' width='" << W - 2 * pad << "' height='" << H - 2 * pad
-    << "' fill='none' stroke='black'/>\n";
-  for (int k = 0; k <= 4; ++k) {
-    const double d = dlo + (dhi - dlo) * k / 4, h = r.range.height_min + (r.range.height_max - r.range.height_min) * k / 4;
-    s << std::setprecision(2) << "<text x='" << px(d) - 12 << "' y='" << H - pad + 16 << "'>" << d << "</text>\n"
-      << "<text x='" << 8 << "' y='" << py(h) + 4 << "'>" << h << "</text>\n" << std::setprecision(1);
-  }
-  s << "<text x='" << W / 2 - 60 << "' y='" << H - 8 << "'>distance from base (m)</text>\n"
-    << "<text x='10' y='" << pad - 8 << "'>height (m)</text>\n";
+  if (dhi - dlo < 1e-6) dlo -= 0.1, dhi += 0.1;
+  double hlo = r.range.height_min, hhi = r.range.height_max;
+  if (hhi - hlo < 1e-6) hlo -= 0.1, hhi += 0.1;
+  svg::Figure f(640, 470, r.stem + ": outcome over the target's distance and height");
+  svg::Axes& ax = f.axes(80, 60, 520, 300, dlo, dhi, hlo, hhi);
+  ax.frame("targets of the experiment range", "distance of the box from the arm base (m)", "box opening height (m)");
+  std::vector<double> xi, yi, xo, yo, xn, yn;
   for (const auto& t : r.throws) {
-    const double x = px(t.distance), y = py(t.height);
     if (!t.feasible) {
-      s << "<path d='M" << x - 3 << "," << y - 3 << " L" << x + 3 << "," << y + 3 << " M" << x - 3 << "," << y + 3
-        << " L" << x + 3 << "," << y - 3 << "' stroke='#999'/>\n";
+      xn.push_back(t.distance);
+      yn.push_back(t.height);
     } else {
-      s << "<circle cx='" << x << "' cy='" << y << "' r='3' fill='" << (t.in_box ? "#2a2" : "#d22") << "'/>\n";
+      (t.in_box ? xi : xo).push_back(t.distance);
+      (t.in_box ? yi : yo).push_back(t.height);
     }
   }
-  s << "</svg>\n";
-  return s.str();
+  ax.markers(xi, yi, "#2ca02c", "circle", 3.5, "in the box");
+  ax.markers(xo, yo, "#d62728", "circle", 3.5, "missed");
+  ax.markers(xn, yn, "#888", "cross", 3.5, "infeasible (no plan)");
+  ax.legend(80, 415, 3);
+  return f.str();
 }
 
 nlohmann::json write_table1(const fs::path& out, const std::vector<Table1Row>& rs, const Table1Options& o,

@@ -1,0 +1,161 @@
+#!/usr/bin/env python3
+"""The viewer in a real browser (ctest label `viewer`).
+
+Plans and simulates a throw of configs/panda_ball_robust.yaml, writes `throwkit view` pages of the
+plan and of the simulated run, opens each in headless Chromium with software WebGL (SwiftShader)
+at two times of the throw (?t=...: before the release and in flight), and checks:
+  * no JavaScript error (the page writes every error into #tk-report and the title; the report
+    must be there, i.e. the page script ran to the end);
+  * the report lists the robot, the box and the object on screen;
+  * the screenshot has pixels of the robot's, the box's and (in flight) the object's colours in
+    the screen boxes the page reports for them (shading keeps the hue; the background and floor
+    are grey).
+Usage: check_viewer.py THROWKIT_BINARY SOURCE_DIR WORK_DIR
+Screenshots stay in WORK_DIR (plan_t1.png, sim_t2.png, ...).
+"""
+import colorsys
+import concurrent.futures
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+from PIL import Image
+
+W, H = 1000, 700    # browser window
+CW, CH = 1000, 600  # canvas (?w=&h=), so the page's screen boxes and the screenshot agree
+
+
+def run(cmd, **kw):
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=120, **kw)
+    if r.returncode != 0:
+        sys.exit(f"FAIL: {' '.join(cmd)} exited {r.returncode}\n{r.stdout}\n{r.stderr}")
+    return r
+
+
+def chromium():
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        p = shutil.which(name)
+        if p:
+            return p
+    return None
+
+
+def browser(exe, url, extra):
+    cmd = [exe, "--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+           "--in-process-gpu", "--hide-scrollbars", "--no-first-run", "--disable-extensions",
+           f"--window-size={W},{H}", "--force-device-scale-factor=1", *extra, url]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=90)
+
+
+def report_of(dom):
+    m = re.search(r'<pre id="tk-report">(.*?)</pre>', dom, re.S)
+    if not m or not m.group(1).strip():
+        return None
+    text = m.group(1).replace("&quot;", '"').replace("&lt;", "<").replace("&gt;", ">").replace("&amp;", "&")
+    return json.loads(text)
+
+
+def hue_pixels(img, box, rgb, min_sat=0.35):
+    """Pixels in box (x0, y0, x1, y1, widened by 3 px) whose hue is within 14 degrees of rgb's."""
+    h0 = colorsys.rgb_to_hsv(*[c / 255 for c in rgb])[0]
+    x0, y0, x1, y1 = box
+    x0, y0 = max(0, x0 - 3), max(0, y0 - 3)
+    x1, y1 = min(img.width - 1, x1 + 3), min(img.height - 1, y1 + 3)
+    if x1 < x0 or y1 < y0:
+        return 0
+    n = 0
+    px = img.load()
+    for y in range(y0, y1 + 1):
+        for x in range(x0, x1 + 1):
+            r, g, b = px[x, y][:3]
+            h, s, v = colorsys.rgb_to_hsv(r / 255, g / 255, b / 255)
+            d = min(abs(h - h0), 1 - abs(h - h0)) * 360
+            if s >= min_sat and v >= 0.15 and d <= 14:
+                n += 1
+    return n
+
+
+def rgb(hexcol):
+    return tuple(int(hexcol[i:i + 2], 16) for i in (1, 3, 5))
+
+
+def main():
+    exe, src, work = sys.argv[1], sys.argv[2], sys.argv[3]
+    chrome = chromium()
+    if not chrome:
+        print("SKIP: no chromium on PATH (scripts/install-deps.sh installs it)")
+        return 77
+    os.makedirs(work, exist_ok=True)
+    cfg = os.path.join(src, "configs", "panda_ball_robust.yaml")
+    plan, sim = os.path.join(work, "plan.json"), os.path.join(work, "sim.json")
+    run([exe, "plan", "--config", cfg, "--out", plan])
+    r = run([exe, "simulate", "--config", cfg, "--nominal", "--record", sim])
+    print(r.stdout.strip())
+    pages = {"plan": os.path.join(work, "plan.html"), "sim": os.path.join(work, "sim.html")}
+    run([exe, "view", plan, "--config", cfg, "--out", pages["plan"]])
+    run([exe, "view", plan, "--sim", sim, "--out", pages["sim"]])  # config from the record
+    p = json.load(open(plan))
+    t_rel = p["release"]["time"]
+    times = {"t1": round(0.6 * t_rel, 3), "t2": round(t_rel + 0.5 * p["flight"]["flight_time"], 3)}
+    for name, f in pages.items():
+        print(f"{name}.html: {os.path.getsize(f)} bytes")
+
+    jobs = {}
+    with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:
+        for name, f in pages.items():
+            for tk, t in times.items():
+                url = f"file://{os.path.abspath(f)}?t={t}&w={CW}&h={CH}"
+                png = os.path.join(work, f"{name}_{tk}.png")
+                if os.path.exists(png):
+                    os.remove(png)
+                # one browser run: the DOM after the page script, then the screenshot
+                jobs[(name, tk)] = (png, pool.submit(browser, chrome, url, ["--dump-dom", f"--screenshot={png}"]))
+    failures = []
+    for name in pages:
+        for tk, t in times.items():
+            png, fut = jobs[(name, tk)]
+            dom = fut.result()
+            rep = report_of(dom.stdout)
+            where = f"{name}.html?t={t}"
+            if rep is None:
+                failures.append(f"{where}: no #tk-report (the page script did not finish); stderr:\n{dom.stderr[-2000:]}")
+                continue
+            if not rep.get("ok") or rep.get("errors"):
+                failures.append(f"{where}: JavaScript errors: {rep.get('errors')}")
+            if "<title>ERROR" in dom.stdout:
+                failures.append(f"{where}: the title reports an error")
+            if abs(rep["t"] - t) > 1e-6:
+                failures.append(f"{where}: the page shows t = {rep['t']}, not the ?t= asked for")
+            if not os.path.exists(png):
+                failures.append(f"{where}: no screenshot ({dom.stderr[-1000:]})")
+                continue
+            img = Image.open(png).convert("RGB")
+            checks = [("robot", "robot"), ("box", "box")]
+            if tk == "t2":
+                checks.append(("object", "object"))
+                if name == "sim":
+                    checks.append(("simObject", "simObject"))
+            counts = {}
+            for item, colour in checks:
+                box = rep["items"].get(item)
+                if not box:
+                    failures.append(f"{where}: the report has no screen box for {item}")
+                    continue
+                n = hue_pixels(img, box, rgb(rep["colors"][colour]))
+                counts[item] = n
+                if n < 15:
+                    failures.append(f"{where}: only {n} pixels of the {item} colour {rep['colors'][colour]} in its "
+                                    f"screen box {box} (screenshot {png})")
+            print(f"{where}: {rep['webgl']}, {rep['renderer']}, colour pixels {counts}")
+    if failures:
+        print("FAIL:\n" + "\n".join(failures))
+        return 1
+    print("PASS: 2 pages x 2 times, no JavaScript errors, robot, box and object drawn")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
