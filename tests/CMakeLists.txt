@@ -80,7 +80,7 @@ if(THROWKIT_SYSTEM_PYTHON3)
   add_test(NAME viewer_browser
     COMMAND ${THROWKIT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/check_viewer.py $<TARGET_FILE:throwkit>
             ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/viewer_test)
-  set_tests_properties(viewer_browser PROPERTIES TIMEOUT 240 SKIP_RETURN_CODE 77 LABELS viewer
+  set_tests_properties(viewer_browser PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS viewer
     ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
   add_test(NAME plot_svg
     COMMAND ${THROWKIT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/check_plots.py $<TARGET_FILE:throwkit>

@@ -110,7 +110,7 @@ void side_view(svg::Figure& f, const ThrowPlan& plan, const Samples& s, const st
   ax.line(fr, fz, Style("#1f77b4", 2), "predicted flight");
   ax.markers({along(plan.release.position)}, {plan.release.position.z()}, "#d62728", "circle", 4.5, "release");
   ax.markers({along(plan.predicted_landing)}, {plan.predicted_landing.z()}, "#2ca02c", "square", 4, "predicted landing");
-  ax.legend(80, 420, 3);
+  ax.legend(80, 420, 2);
 }
 
 void top_view(svg::Figure& f, const ThrowPlan& plan, const Samples& s, const std::vector<ObjectState>& fl,
@@ -159,7 +159,7 @@ void joint_panel(svg::Figure& f, double x0, const Samples& s, const RobotModel& 
                  bool with_legend) {
   static const char* titles[] = {"joint positions", "joint velocities", "joint accelerations"};
   static const char* ylabels[] = {"(q - mid) / half range", "qd / qd_max", "qdd / qdd_max"};
-  Axes& ax = f.axes(x0, 560, 300, 220, 0, s.t.back(), -1.1, 1.1);
+  Axes& ax = f.axes(x0, 560, 300, 220, 0, s.t.back(), -1.2, 1.2, false, false);
   ax.frame(titles[which], "t (s)", ylabels[which]);
   const auto& pal = svg::palette();
   for (int j = 0; j < m.dof(); ++j) {
@@ -189,7 +189,7 @@ void speed_panel(svg::Figure& f, const Samples& s, const RobotModel& m, double t
   if (cap > 0) ax.hline(cap, Style("#d62728", 1.5, "6,3"), "cap " + fmt_fixed(cap, 2) + " m/s");
   ax.line(s.t, s.speed, Style("#1f77b4", 2), "tool frame origin");
   ax.vline(t_rel, Style("#000", 1, "2,3"), "release");
-  ax.legend();
+  ax.legend(80, 1165, 3);
 }
 
 void base_panel(svg::Figure& f, const Samples& s, int na, double t_rel) {
@@ -202,7 +202,7 @@ void base_panel(svg::Figure& f, const Samples& s, int na, double t_rel) {
   ax.line(s.t, x, Style("#9467bd", 2), "base x");
   ax.line(s.t, y, Style("#8c564b", 2, "6,3"), "base y");
   ax.vline(t_rel, Style("#000", 1, "2,3"), "release");
-  ax.legend();
+  ax.legend(720, 1165, 3);
 }
 }  // namespace
 
@@ -211,7 +211,7 @@ std::string plan_svg(const ThrowPlan& plan, const RobotModel& robot, const Fligh
   const Samples s = sample(plan, robot);
   const auto fl = flight_samples(plan, flight);
   const bool mobile = plan.trajectory.dofs() >= robot.dof() + 2;
-  svg::Figure f(1240, 1190, "throw to (" + fmt_fixed(plan.box.center, 3) + ") m: release t = " +
+  svg::Figure f(1240, 1200, "throw to (" + fmt_fixed(plan.box.center, 3) + ") m: release t = " +
                                  fmt_fixed(plan.release.time, 3) + " s at " + fmt_fixed(plan.release.velocity.norm(), 3) +
                                  " m/s, predicted landing (" + fmt_fixed(plan.predicted_landing.head<2>().eval(), 3) +
                                  ") m");

@@ -7,6 +7,7 @@
 
 #include "../unit/sim_test_util.hpp"
 #include "spec.hpp"
+#include "throwkit/robot_model.hpp"
 #include "throwkit/simulator.hpp"
 
 namespace throwkit::conformance {
@@ -107,6 +108,63 @@ TEST_P(SimulatorConformance, RejectsMalformedPlans) {
   bad = h.plan;
   bad.command.kind = "teleport";
   EXPECT_THROW(sim->simulate(bad), Error) << "unknown release command kind";
+}
+
+// The recording (SimRecordOptions) follows the run: it does not change the outcome, starts at the
+// plan's start state, samples at the period, tracks the plan's trajectory, carries the object with
+// the tool (robot-model forward kinematics, independent of the simulator) until the release, and
+// ends where the outcome says the object came to rest.
+TEST_P(SimulatorConformance, RecordingFollowsTheRun) {
+  auto sim = make_under_test<Simulator>(GetParam());
+  throwkit::Setup& s = setup_for(GetParam(), false);
+  auto h = hand_throw(s);
+  ASSERT_TRUE(h.error.empty()) << h.error;
+  EXPECT_THROW(sim->simulate(h.plan, {}, SimRecordOptions{-0.01}), Error) << "negative record period";
+  if (!sim->capabilities().recording) {
+    EXPECT_THROW(sim->simulate(h.plan, {}, SimRecordOptions{0.01}), Error) << "recording without the capability";
+    GTEST_SKIP() << "plugin declares no recording";
+  }
+  const double period = 0.01;
+  SimPerturbation p;
+  p.box_offset = Eigen::Vector3d(0.02, -0.01, 0);
+  const SimOutcome plain = sim->simulate(h.plan, p), o = sim->simulate(h.plan, p, SimRecordOptions{period});
+  ASSERT_TRUE(o.ok) << o.reason;
+  EXPECT_TRUE(plain.recording.t.empty()) << "recorded although not asked to";
+  EXPECT_LT((o.rest - plain.rest).norm(), 1e-9) << "recording changed the run";
+  const SimRecording& r = o.recording;
+  ASSERT_GE(r.t.size(), 10u);
+  ASSERT_EQ(r.q.size(), r.t.size());
+  ASSERT_EQ(r.object_position.size(), r.t.size());
+  ASSERT_EQ(r.object_orientation.size(), r.t.size());
+  ASSERT_EQ(r.released.size(), r.t.size());
+  EXPECT_DOUBLE_EQ(r.period, period);
+  EXPECT_LT((r.box.center - (h.plan.box.center + p.box_offset)).norm(), 1e-12);
+  EXPECT_NEAR(r.release_time, h.plan.command.command_time + h.plan.command.expected_delay, 0.005);
+  const Trajectory& tr = h.plan.trajectory;
+  Eigen::VectorXd q(tr.dofs()), qd(tr.dofs()), qdd(tr.dofs());
+  RobotWorkspace ws(s.robot);
+  const int na = s.robot.dof();
+  for (std::size_t k = 0; k < r.t.size(); ++k) {
+    SCOPED_TRACE("sample " + std::to_string(k) + " at t = " + std::to_string(r.t[k]) + " s");
+    ASSERT_EQ(r.q[k].size(), tr.dofs());
+    if (k == 0) {
+      EXPECT_EQ(r.t[k], 0.0);
+    }
+    if (k > 0 && k + 1 < r.t.size()) {
+      EXPECT_NEAR(r.t[k] - r.t[k - 1], period, 0.0021);
+    }
+    EXPECT_EQ(r.released[k] != 0, r.t[k] >= r.release_time - 1e-9);
+    if (r.t[k] > tr.duration()) continue;
+    tr.sample(r.t[k], q, qd, qdd);
+    EXPECT_LT((r.q[k] - q).cwiseAbs().maxCoeff(), o.max_tracking_error + 0.01) << "the recorded arm left the plan";
+    if (!r.released[k] && r.t[k] < r.release_time - 0.005) {
+      const Eigen::Isometry3d& T = forward_kinematics(s.robot, ws, r.q[k].head(na));
+      Eigen::Vector3d held = T * s.object.grasp.translation();
+      if (tr.dofs() >= na + 2) held.head<2>() += r.q[k].segment<2>(na);  // mobile base
+      EXPECT_LT((r.object_position[k] - held).norm(), 0.01) << "the held object is not at the tool";
+    }
+  }
+  EXPECT_LT((r.object_position.back() - o.rest).norm(), 1e-9) << "the last sample is not the rest position";
 }
 
 THROWKIT_CONFORMANCE_SUITE(SimulatorConformance, "sim");

@@ -43,11 +43,13 @@ def chromium():
     return None
 
 
-def browser(exe, url, extra):
+def browser(exe, url, extra, profile):
+    # its own profile per run: parallel runs on one profile wait on each other's lock
     cmd = [exe, "--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+           f"--user-data-dir={profile}",
            "--in-process-gpu", "--hide-scrollbars", "--no-first-run", "--disable-extensions",
            f"--window-size={W},{H}", "--force-device-scale-factor=1", *extra, url]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=90)
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=180)
 
 
 def report_of(dom):
@@ -94,6 +96,11 @@ def main():
     run([exe, "plan", "--config", cfg, "--out", plan])
     r = run([exe, "simulate", "--config", cfg, "--nominal", "--record", sim])
     print(r.stdout.strip())
+    try:  # the record against its schema (Debian's python3-jsonschema)
+        import jsonschema
+        jsonschema.validate(json.load(open(sim)), json.load(open(os.path.join(src, "schema", "sim_record.schema.json"))))
+    except ImportError:
+        print("note: python3-jsonschema missing, the record's schema is not checked")
     pages = {"plan": os.path.join(work, "plan.html"), "sim": os.path.join(work, "sim.html")}
     run([exe, "view", plan, "--config", cfg, "--out", pages["plan"]])
     run([exe, "view", plan, "--sim", sim, "--out", pages["sim"]])  # config from the record
@@ -104,7 +111,7 @@ def main():
         print(f"{name}.html: {os.path.getsize(f)} bytes")
 
     jobs = {}
-    with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:
+    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
         for name, f in pages.items():
             for tk, t in times.items():
                 url = f"file://{os.path.abspath(f)}?t={t}&w={CW}&h={CH}"
@@ -112,7 +119,9 @@ def main():
                 if os.path.exists(png):
                     os.remove(png)
                 # one browser run: the DOM after the page script, then the screenshot
-                jobs[(name, tk)] = (png, pool.submit(browser, chrome, url, ["--dump-dom", f"--screenshot={png}"]))
+                profile = os.path.join(work, f"profile_{name}_{tk}")
+                shutil.rmtree(profile, ignore_errors=True)
+                jobs[(name, tk)] = (png, pool.submit(browser, chrome, url, ["--dump-dom", f"--screenshot={png}"], profile))
     failures = []
     for name in pages:
         for tk, t in times.items():

@@ -197,15 +197,24 @@
     timeLabel.textContent = 't = ' + time.toFixed(3) + ' s';
   }
 
-  // ---- camera: looking across the throwing plane from the side, orbit controls
+  // ---- camera: across the throwing plane, slightly from above, framing the whole throw (robot
+  // base, tool path, flight, box); the scene sits left of centre, clear of the legend panel.
   const c = S.box.center;
-  const reach = Math.max(Math.hypot(c[0], c[1]), 0.8);
-  const dir = new T.Vector3(c[0], c[1], 0).normalize();
+  const dir = new T.Vector3(c[0], c[1], 0);
+  if (dir.length() < 1e-6) dir.set(1, 0, 0);
+  dir.normalize();
   const perp = new T.Vector3(-dir.y, dir.x, 0);
-  const target = new T.Vector3(c[0] / 2, c[1] / 2, 0.5 * (c[2] + 0.4));
-  const dist = 1.5 * reach + 0.9;
-  camera.position.copy(target).addScaledVector(perp, -dist).addScaledVector(dir, -0.25 * dist)
-      .add(new T.Vector3(0, 0, 0.45 * dist));
+  const pts = [[0, 0, 0], c, ...P.tool, ...P.flight.p];
+  const L = S.box.size[0] / 2, Wd = S.box.size[1] / 2;
+  for (const [u, v] of [[L, Wd], [-L, Wd], [L, -Wd], [-L, -Wd]]) pts.push([c[0] + u, c[1] + v, c[2] - S.box.depth]);
+  const bounds = new T.Box3().setFromPoints(pts.map(v3));
+  const sphere = bounds.getBoundingSphere(new T.Sphere());
+  const target = sphere.center.clone();
+  const dist = 0.95 * Math.max(sphere.radius, 0.5) / Math.sin((camera.fov / 2) * Math.PI / 180);
+  const view = perp.clone().multiplyScalar(-Math.cos(0.45)).addScaledVector(dir, -0.35)
+      .add(new T.Vector3(0, 0, Math.sin(0.45))).normalize();
+  camera.position.copy(target).addScaledVector(view, dist);
+  camera.setViewOffset(width(), height(), 0.12 * width(), 0, width(), height());  // shift the scene left
   const controls = new T.OrbitControls(camera, renderer.domElement);
   controls.target.copy(target);
   controls.update();
@@ -243,7 +252,7 @@
   window.addEventListener('resize', () => {
     if (fixed) return;
     camera.aspect = width() / height();
-    camera.updateProjectionMatrix();
+    camera.setViewOffset(width(), height(), 0.12 * width(), 0, width(), height());
     renderer.setSize(width(), height());
     draw();
   });
