@@ -88,3 +88,7 @@ if(THROWKIT_SYSTEM_PYTHON3)
   set_tests_properties(plot_svg PROPERTIES TIMEOUT 240 LABELS viewer
     ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
 endif()
+add_executable(test_svg_plot ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_svg_plot.cpp)
+target_link_libraries(test_svg_plot PRIVATE throwkit_core GTest::gtest_main Threads::Threads)
+target_compile_options(test_svg_plot PRIVATE ${THROWKIT_WARNINGS})
+gtest_discover_tests(test_svg_plot PROPERTIES LABELS viewer)

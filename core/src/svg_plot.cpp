@@ -19,9 +19,14 @@ double nice_step(double lo, double hi, int target) {
   if (!(span > 0) || !std::isfinite(span)) return 1.0;
   const double raw = span / std::max(1, target);
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
-    if (m * mag >= raw * 0.999) return m * mag;
-  return 10 * mag;
+  // The candidate whose interval count is nearest the target (on a log scale).
+  double best = mag, best_err = 1e300;
+  for (double scale : {0.1, 1.0, 10.0})
+    for (double m : {1.0, 2.0, 2.5, 5.0}) {
+      const double step = m * mag * scale, err = std::abs(std::log(span / step / std::max(1, target)));
+      if (err < best_err - 1e-12) best = step, best_err = err;
+    }
+  return best;
 }
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {

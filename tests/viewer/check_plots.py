@@ -49,6 +49,13 @@ def check_svg(path, failures, need_titles=(), need_legend=()):
                 failures.append(f"{path}: rotated label '{s}' runs off the canvas")
         if left < 0 or left + width > W + 1 or y < size * 0.7 or y > H:
             failures.append(f"{path}: text '{s}' at ({x:.0f}, {y:.0f}) is (partly) outside the {W:.0f} x {H:.0f} canvas")
+    # boxes (frames, legends, bars) inside the canvas
+    for r in root.iter(NS + "rect"):
+        if r.get("width", "").endswith("%"):
+            continue
+        x, y, w, h = (float(r.get(k, 0)) for k in ("x", "y", "width", "height"))
+        if x < -0.5 or y < -0.5 or x + w > W + 0.5 or y + h > H + 0.5:
+            failures.append(f"{path}: a rect at ({x:.0f}, {y:.0f}) size {w:.0f} x {h:.0f} leaves the canvas")
     # per panel: ticks at nice values, labels apart from the ticks
     panels = [g for g in root.iter(NS + "g") if g.get("class") == "axes"]
     if not panels:

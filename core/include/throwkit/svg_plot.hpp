@@ -1,6 +1,6 @@
 #pragma once
 // A small SVG plotting helper shared by every figure throwkit writes (the plan plot, the
-// experiments' maps and scatters): panels with "nice" ticks (steps 1, 2, 2.5 or 5 x 10^k), axis
+// experiments' maps and scatters): panels with "nice" ticks (steps 1, 2, 2.5 or 5 x 10^k, the one whose interval count is nearest the asked-for count), axis
 // labels set apart from the tick labels, optional equal aspect (lengths to scale), data clipped
 // to the panel, and legends. Coordinates are data units; the figure lays panels out in pixels.
 //

@@ -170,7 +170,7 @@ std::string table1_scatter_svg(const Table1Row& r) {
   for (const auto& t : r.throws)
     if (t.simulated) box = t.box_size;
   const double half_x = std::max(0.4, box.x()), half_y = half_x * 0.75;
-  svg::Figure f(640, 560, r.stem + ": landing points in the box frame (" + std::to_string(r.successes) + " / " +
+  svg::Figure f(640, 600, r.stem + ": landing points in the box frame (" + std::to_string(r.successes) + " / " +
                               std::to_string(r.simulated) + " in the box)");
   svg::Axes& ax = f.axes(80, 60, 520, 390, -half_x, half_x, -half_y, half_y, true);
   ax.frame("landing points relative to the box centre", "x along the box length (m)", "y across the box (m)");
@@ -192,7 +192,7 @@ std::string table1_scatter_svg(const Table1Row& r) {
   ax.markers(xi, yi, "#2ca02c", "circle", 3, "in the box");
   ax.markers(xo, yo, "#d62728", "circle", 3, "missed");
   if (!xc.empty()) ax.markers(xc, yc, "#d62728", "ring", 3.5, "missed, outside the view (at its border)");
-  ax.legend(80, 505, 3);
+  ax.legend(80, 505);
   return f.str();
 }
 
