@@ -72,7 +72,7 @@ std::string svg(const PerturbationsResult& c) {
     if (std::isfinite(st.max)) vmax = std::max(vmax, st.max * 100);
   const double ph = 34 * n;
   svg::Figure f(700, 150 + ph, c.stem + ": landing error per perturbation");
-  svg::Axes& ax = f.axes(230, 50, 420, ph, 0, vmax * 1.05, 0, n, false, false);
+  svg::Axes& ax = f.axes(230, 50, 420, ph, 0, vmax * 1.45, 0, n, false, false);
   svg::nice_range(ax.xlo, ax.xhi);
   ax.y_ticks = false;
   ax.frame("", "landing error (cm)", "");
@@ -86,7 +86,9 @@ std::string svg(const PerturbationsResult& c) {
     ax.hbar(y, st.mean * 100, 0.6, "#4a9a77", r == 0 ? "mean" : "");
     mx.push_back(st.max * 100);
     my.push_back(y);
-    ax.text(st.mean * 100, y - 0.15, " " + fmt(st.mean * 100, 2), "start", 10);
+    const double right = std::isfinite(st.max) ? std::max(st.mean, st.max) : st.mean;
+    ax.text(right * 100 + 0.015 * (ax.xhi - ax.xlo), y - 0.15,
+            "mean " + fmt(st.mean * 100, 2) + ", max " + fmt(st.max * 100, 2), "start", 10);
   }
   ax.markers(mx, my, "#d62728", "square", 3, "largest");
   ax.legend(230, 100 + ph, 2);
