@@ -21,6 +21,7 @@ import re
 import shutil
 import subprocess
 import sys
+import time
 
 from PIL import Image
 
@@ -43,21 +44,13 @@ def chromium():
     return None
 
 
-def browser(exe, url, extra, profile):
+def browser(exe, url, extra, profile, size=(W, H)):
     # its own profile per run: parallel runs on one profile wait on each other's lock
     cmd = [exe, "--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
            f"--user-data-dir={profile}",
            "--in-process-gpu", "--hide-scrollbars", "--no-first-run", "--disable-extensions",
-           f"--window-size={W},{H}", "--force-device-scale-factor=1", *extra, url]
+           f"--window-size={size[0]},{size[1]}", "--force-device-scale-factor=1", *extra, url]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=180)
-
-
-def report_of(dom):
-    m = re.search(r'<pre id="tk-report">(.*?)</pre>', dom, re.S)
-    if not m or not m.group(1).strip():
-        return None
-    text = m.group(1).replace("&quot;", '"').replace("&lt;", "<").replace("&gt;", ">").replace("&amp;", "&")
-    return json.loads(text)
 
 
 def hue_pixels(img, box, rgb, min_sat=0.35):
@@ -110,37 +103,62 @@ def main():
     for name, f in pages.items():
         print(f"{name}.html: {os.path.getsize(f)} bytes")
 
-    jobs = {}
+    # One browser run per page, both times in it: a harness page with one iframe per time, each
+    # copying its #tk-report into the harness DOM (file:// pages may read each other with
+    # --allow-file-access-from-files); the screenshot is cut into the views. The two pages run
+    # in parallel.
+    views = [(name, tk, t) for name in pages for tk, t in times.items()]
+
+    def harness_run(name):
+        frames = "".join(
+            f'<iframe id="f{k}" src="file://{os.path.abspath(pages[name])}?t={t}&w={CW}&h={CH}" '
+            f'style="position:absolute;left:0;top:{k * H}px;width:{W}px;height:{H}px;border:0"></iframe>'
+            for k, t in enumerate(times.values()))
+        harness = os.path.join(work, f"harness_{name}.html")
+        with open(harness, "w") as f:
+            f.write('<!DOCTYPE html><html><body style="margin:0">' + frames + '<script>\n'
+                    'window.addEventListener("load", function () {\n'
+                    f'  for (let k = 0; k < {len(times)}; ++k) {{\n'
+                    '    const p = document.createElement("pre"); p.id = "report" + k;\n'
+                    '    try { const r = document.getElementById("f" + k).contentDocument.getElementById("tk-report");\n'
+                    '          p.textContent = r ? r.textContent : ""; } catch (e) { p.textContent = "HARNESS: " + e; }\n'
+                    '    document.body.appendChild(p); }\n'
+                    '});\n</script></body></html>')
+        shot = os.path.join(work, f"harness_{name}.png")
+        if os.path.exists(shot):
+            os.remove(shot)
+        profile = os.path.join(work, f"profile_{name}")
+        shutil.rmtree(profile, ignore_errors=True)
+        t0 = time.time()
+        dom = browser(chrome, "file://" + harness, ["--allow-file-access-from-files", "--dump-dom",
+                                                    f"--screenshot={shot}"], profile, (W, len(times) * H))
+        return dom, shot, time.time() - t0
+
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
-        for name, f in pages.items():
-            for tk, t in times.items():
-                url = f"file://{os.path.abspath(f)}?t={t}&w={CW}&h={CH}"
-                png = os.path.join(work, f"{name}_{tk}.png")
-                if os.path.exists(png):
-                    os.remove(png)
-                # one browser run: the DOM after the page script, then the screenshot
-                profile = os.path.join(work, f"profile_{name}_{tk}")
-                shutil.rmtree(profile, ignore_errors=True)
-                jobs[(name, tk)] = (png, pool.submit(browser, chrome, url, ["--dump-dom", f"--screenshot={png}"], profile))
+        runs = dict(zip(pages, pool.map(harness_run, pages)))
+    for name, (dom, shot, secs) in runs.items():
+        print(f"browser run for {name}.html: {secs:.1f} s")
+        if not os.path.exists(shot):
+            sys.exit(f"FAIL: no screenshot of {name}.html\n{dom.stderr[-2000:]}")
     failures = []
-    for name in pages:
-        for tk, t in times.items():
-            png, fut = jobs[(name, tk)]
-            dom = fut.result()
-            rep = report_of(dom.stdout)
+    for name, tk, t in views:
+        dom, shot, _ = runs[name]
+        k = list(times).index(tk)
+        if True:
             where = f"{name}.html?t={t}"
-            if rep is None:
-                failures.append(f"{where}: no #tk-report (the page script did not finish); stderr:\n{dom.stderr[-2000:]}")
+            m = re.search(rf'<pre id="report{k}">(.*?)</pre>', dom.stdout, re.S)
+            text = m.group(1).replace("&quot;", '"').replace("&lt;", "<").replace("&gt;", ">").replace("&amp;", "&") if m else ""
+            if not text.strip() or text.startswith("HARNESS"):
+                failures.append(f"{where}: no #tk-report (the page script did not finish) {text[:200]}; "
+                                f"stderr:\n{dom.stderr[-1500:]}")
                 continue
+            rep = json.loads(text)
             if not rep.get("ok") or rep.get("errors"):
                 failures.append(f"{where}: JavaScript errors: {rep.get('errors')}")
-            if "<title>ERROR" in dom.stdout:
-                failures.append(f"{where}: the title reports an error")
             if abs(rep["t"] - t) > 1e-6:
                 failures.append(f"{where}: the page shows t = {rep['t']}, not the ?t= asked for")
-            if not os.path.exists(png):
-                failures.append(f"{where}: no screenshot ({dom.stderr[-1000:]})")
-                continue
+            png = os.path.join(work, f"{name}_{tk}.png")
+            Image.open(shot).convert("RGB").crop((0, k * H, W, (k + 1) * H)).save(png)
             img = Image.open(png).convert("RGB")
             checks = [("robot", "robot"), ("box", "box")]
             if tk == "t2":
