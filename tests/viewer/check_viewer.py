@@ -11,7 +11,8 @@ at two times of the throw (?t=...: before the release and in flight), and checks
     the screen boxes the page reports for them (shading keeps the hue; the background and floor
     are grey).
 Usage: check_viewer.py THROWKIT_BINARY SOURCE_DIR WORK_DIR
-Screenshots stay in WORK_DIR (plan_t1.png, sim_t2.png, ...).
+A copy of the plan page with an injected script error must be reported as failing (the detector
+is checked too). Screenshots stay in WORK_DIR (plan_t1.png, sim_t2.png, ...).
 """
 import colorsys
 import concurrent.futures
@@ -109,16 +110,27 @@ def main():
     # in parallel.
     views = [(name, tk, t) for name in pages for tk, t in times.items()]
 
+    # The detector itself: a copy of the plan page with a script error must be reported as one.
+    broken = os.path.join(work, "broken.html")
+    text = open(pages["plan"]).read()
+    marker = "'use strict';"
+    if marker not in text:
+        sys.exit("FAIL: the page script lacks 'use strict'; (the broken-page check cannot inject its error)")
+    open(broken, "w").write(text.replace(marker, marker + " tkNoSuchFunction();", 1))
+
     def harness_run(name):
+        srcs = [f"file://{os.path.abspath(pages[name])}?t={t}&w={CW}&h={CH}" for t in times.values()]
+        if name == "plan":
+            srcs.append(f"file://{broken}?t=0&w={CW}&h={CH}")
         frames = "".join(
-            f'<iframe id="f{k}" src="file://{os.path.abspath(pages[name])}?t={t}&w={CW}&h={CH}" '
+            f'<iframe id="f{k}" src="{src}" '
             f'style="position:absolute;left:0;top:{k * H}px;width:{W}px;height:{H}px;border:0"></iframe>'
-            for k, t in enumerate(times.values()))
+            for k, src in enumerate(srcs))
         harness = os.path.join(work, f"harness_{name}.html")
         with open(harness, "w") as f:
             f.write('<!DOCTYPE html><html><body style="margin:0">' + frames + '<script>\n'
                     'window.addEventListener("load", function () {\n'
-                    f'  for (let k = 0; k < {len(times)}; ++k) {{\n'
+                    f'  for (let k = 0; k < {len(srcs)}; ++k) {{\n'
                     '    const p = document.createElement("pre"); p.id = "report" + k;\n'
                     '    try { const r = document.getElementById("f" + k).contentDocument.getElementById("tk-report");\n'
                     '          p.textContent = r ? r.textContent : ""; } catch (e) { p.textContent = "HARNESS: " + e; }\n'
@@ -131,7 +143,7 @@ def main():
         shutil.rmtree(profile, ignore_errors=True)
         t0 = time.time()
         dom = browser(chrome, "file://" + harness, ["--allow-file-access-from-files", "--dump-dom",
-                                                    f"--screenshot={shot}"], profile, (W, len(times) * H))
+                                                    f"--screenshot={shot}"], profile, (W, len(srcs) * H))
         return dom, shot, time.time() - t0
 
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
@@ -141,6 +153,10 @@ def main():
         if not os.path.exists(shot):
             sys.exit(f"FAIL: no screenshot of {name}.html\n{dom.stderr[-2000:]}")
     failures = []
+    m = re.search(rf'<pre id="report{len(times)}">(.*?)</pre>', runs["plan"][0].stdout, re.S)
+    if not m or "tkNoSuchFunction" not in m.group(1) or '"ok":false' not in m.group(1).replace("&quot;", '"'):
+        failures.append("broken.html: the injected script error was not reported (the error detector is blind): "
+                        + (m.group(1)[:300] if m else "no report"))
     for name, tk, t in views:
         dom, shot, _ = runs[name]
         k = list(times).index(tk)

@@ -328,8 +328,13 @@ json scene_json(const Setup& s, const json& plan, const json* sim, const ViewOpt
 
 std::string page_html(const json& scene) {
   // "</" would end the inline <script>; JSON allows "<\/" for it.
-  std::string data = scene.dump();
-  for (std::size_t at = data.find("</"); at != std::string::npos; at = data.find("</", at + 3)) data.insert(at + 1, "\\");
+  const std::string raw = scene.dump();
+  std::string data;
+  data.reserve(raw.size() + 64);
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    data += raw[i];
+    if (raw[i] == '<' && i + 1 < raw.size() && raw[i + 1] == '/') data += '\\';
+  }
   std::string page(asset_page());
   page = replace_once(page, "/*THREE_JS*/", asset_three());
   page = replace_once(page, "/*VIEWER_JS*/", asset_script());
