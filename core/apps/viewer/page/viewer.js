@@ -12,7 +12,7 @@
   const COLORS = {
     robot: 0xff8c1a, simRobot: 0x20b2aa, mount: 0x9a9a9a, box: 0x2060e0, object: 0xe01010,
     simObject: 0xc020c0, tool: 0x404040, flight: 0x10a010, release: 0xffd000, spread: 0x106010,
-    simPath: 0xc020c0
+    simPath: 0xc020c0, basePath: 0x9467bd
   };
   const hex = (c) => '#' + c.toString(16).padStart(6, '0');
 
@@ -128,6 +128,10 @@
   }
   const robot = makeRobot(COLORS.robot);
   scene.add(robot.root);
+  if (S.robot.chassis) {
+    robot.base.add(mount);  // on a mobile base the mounting surface is its chassis
+    scene.add(line(S.plan.base.map((b) => [b[0], b[1], S.floor_z + 0.003]), COLORS.basePath));  // its path on the floor
+  }
   const simRobot = S.sim ? makeRobot(COLORS.simRobot, true) : null;
   if (simRobot) scene.add(simRobot.root);
 
@@ -225,6 +229,7 @@
                   [COLORS.object, 'object (predicted)'], [COLORS.tool, 'tool path'], [COLORS.flight, 'predicted flight'],
                   [COLORS.release, 'release point'], [COLORS.spread, 'landings over the delay window'],
                   [COLORS.mount, 'mounting surface']];
+  if (S.robot.chassis) legend.push([COLORS.basePath, 'mobile base path (on the floor)']);
   if (S.sim) legend.push([COLORS.simRobot, 'robot (simulated, wireframe)'], [COLORS.simObject, 'object (simulated)']);
   document.getElementById('tk-legend').innerHTML = legend.map(
       ([col, name]) => '<div><span class="tk-sw" style="background:' + hex(col) + '"></span>' + name + '</div>').join('');
