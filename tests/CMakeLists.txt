@@ -99,3 +99,23 @@ else()
   add_test(NAME ros_absent COMMAND sh -c "echo 'SKIP: ROS 1 (catkin) not installed; scripts/install-deps.sh installs it'; exit 77")
   set_tests_properties(ros_absent PROPERTIES LABELS ros SKIP_RETURN_CODE 77)
 endif()
+
+# The viewer in headless Chromium with software WebGL (tests/viewer/check_viewer.py): pages of a
+# planned and a simulated throw, no JavaScript error, robot, box and object drawn. And the plan
+# plot's SVG (tests/viewer/check_plots.py): both views, limit lines, legends, nice ticks.
+if(THROWKIT_SYSTEM_PYTHON3)
+  add_test(NAME viewer_browser
+    COMMAND ${THROWKIT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/check_viewer.py $<TARGET_FILE:throwkit>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/viewer_test)
+  set_tests_properties(viewer_browser PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS viewer
+    ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
+  add_test(NAME plot_svg
+    COMMAND ${THROWKIT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/check_plots.py $<TARGET_FILE:throwkit>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/plot_test)
+  set_tests_properties(plot_svg PROPERTIES TIMEOUT 240 LABELS viewer
+    ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
+endif()
+add_executable(test_svg_plot ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_svg_plot.cpp)
+target_link_libraries(test_svg_plot PRIVATE throwkit_core GTest::gtest_main Threads::Threads)
+target_compile_options(test_svg_plot PRIVATE ${THROWKIT_WARNINGS})
+gtest_discover_tests(test_svg_plot PROPERTIES LABELS viewer)
