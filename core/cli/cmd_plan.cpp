@@ -150,7 +150,7 @@ CommandRegistration reg_plan(40, [](CLI::App& app) {
     nlohmann::json j = plan_json(plan, *setup);
     if (!a->out.empty()) write_file(a->out, j.dump(1) + "\n");
     if (plan.feasible && !a->csv.empty()) write_trajectory_csv(plan, setup->robot, a->csv);
-    if (plan.feasible && !a->plot.empty()) write_plan_svg(plan, setup->robot, *setup->flight, a->plot);
+    if (plan.feasible && !a->plot.empty()) write_plan_svg(plan, setup->robot, *setup->flight, a->plot, &setup->config.env);
     if (a->json) {
       print_json(j);
     } else if (plan.feasible) {
