@@ -107,6 +107,13 @@ WindowResult tolerated_window(const Setup& setup, const Trajectory& traj, const 
 
 namespace planning {
 
+int window_samples(double req_begin, double req_end, double step) {
+  // 1e-9 below the ceiling: a window of exactly n steps has n + 1 samples whatever the rounding of
+  // its ends (with the release time ~1 s, (t + w2) - (t - w1) is w1 + w2 only to ~1e-16, and the
+  // plain ceiling turned 50 steps into 51 for some release times)
+  return std::max(2, static_cast<int>(std::ceil((req_end - req_begin) / step - 1e-9)) + 1);
+}
+
 Eigen::Vector3d base_shift_at(const Setup& setup, const Trajectory& traj, double t) {
   const RobotModel& m = setup.robot;
   if (!m.base.present) return Eigen::Vector3d::Zero();
@@ -119,12 +126,20 @@ Eigen::Vector3d base_shift_at(const Setup& setup, const Trajectory& traj, double
 }
 
 WindowResult tolerated_window(const Setup& setup, RobotWorkspace& ws, const Trajectory& traj, const TargetBox& box,
-                              double t_rel, double req_begin, double req_end, double step, double tolerance) {
+                              double t_rel, double req_begin, double req_end, double step, double tolerance,
+                              bool clamp_ends) {
   WindowResult w;
   Eigen::Vector3d p, v;
   double last_margin = -std::numeric_limits<double>::infinity();
+  const double dur = traj.duration();
+  auto inside = [&](double& t) {
+    if (t >= 0 && t <= dur) return true;
+    if (!clamp_ends || t < -1e-9 || t > dur + 1e-9) return false;
+    t = std::clamp(t, 0.0, dur);
+    return true;
+  };
   auto lands = [&](double t, Eigen::Vector3d* at) {
-    if (t < 0 || t > traj.duration()) return false;
+    if (!inside(t)) return false;
     release_state_at(setup, ws, traj, t, p, v);
     LandingCheck c = check_landing(*setup.flight, setup.object, box, p, v, tolerance, &setup.config.env.mounting,
                                    base_shift_at(setup, traj, t));
@@ -140,10 +155,10 @@ WindowResult tolerated_window(const Setup& setup, RobotWorkspace& ws, const Traj
   for (double t = t_rel + step; t <= t_rel + reach + 1e-12 && lands(t, nullptr); t += step) w.end = t;
   // landing spread across the required window (whether or not it is tolerated)
   std::vector<Eigen::Vector3d> pts;
-  const int k = std::max(2, static_cast<int>(std::ceil((req_end - req_begin) / step)) + 1);
+  const int k = window_samples(req_begin, req_end, step);
   for (int i = 0; i < k; ++i) {
     double t = req_begin + (req_end - req_begin) * i / (k - 1);
-    if (t < 0 || t > traj.duration()) continue;
+    if (!inside(t)) continue;
     Eigen::Vector3d at;
     lands(t, &at);
     pts.push_back(at);
@@ -152,6 +167,27 @@ WindowResult tolerated_window(const Setup& setup, RobotWorkspace& ws, const Traj
   for (size_t i = 0; i < pts.size(); ++i)
     for (size_t j = i + 1; j < pts.size(); ++j) w.spread = std::max(w.spread, (pts[i] - pts[j]).norm());
   return w;
+}
+
+bool window_margin_below(const Setup& setup, RobotWorkspace& ws, const Trajectory& traj, const TargetBox& box,
+                         double req_begin, double req_end, double step, double tolerance, double threshold) {
+  const double dur = traj.duration();
+  const int k = window_samples(req_begin, req_end, step);
+  Eigen::Vector3d p, v;
+  auto below = [&](int i) {
+    double t = req_begin + (req_end - req_begin) * i / (k - 1);
+    if (t < -1e-9 || t > dur + 1e-9) return false;
+    t = std::clamp(t, 0.0, dur);
+    release_state_at(setup, ws, traj, t, p, v);
+    // the margin does not depend on the surface (only in_box does)
+    return check_landing(*setup.flight, setup.object, box, p, v, tolerance, nullptr, base_shift_at(setup, traj, t))
+               .margin < threshold;
+  };
+  // the window's ends first: the landing drifts most there
+  if (below(0) || below(k - 1)) return true;
+  for (int i = 1; i < k - 1; ++i)
+    if (below(i)) return true;
+  return false;
 }
 
 }  // namespace planning

@@ -16,11 +16,16 @@
 #include <limits>
 #include <optional>
 
+#include "throwkit/dof.hpp"
+
 #include "stages.hpp"
 
 namespace throwkit::planning {
 
 namespace {
+
+// A joint vector without heap allocation (the null-space search evaluates ~200 motions per candidate).
+using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDofs, 1>;
 
 BuiltMotion fail_window(TrajectoryStatus status, Quantity quantity, int dof, std::string reason) {
   BuiltMotion m;
@@ -45,13 +50,14 @@ struct Arc {
   Eigen::Vector3d p_rel, v_rel;                ///< object centre relative to the arm base
   Eigen::Vector3d p_obj, v_obj;                ///< the same in the world (plus the base's motion)
   Eigen::Vector3d a_des;                       ///< the object's acceleration in flight there
+  Eigen::Matrix<double, 3, Eigen::Dynamic> Z;   ///< the arm joints' axes at qa (world)
   double w1 = 0, w2 = 0;                       ///< the window around the candidate state (s)
 
   Arc(const Setup& s, RobotWorkspace& w, const KinematicLimits& l, const ThrowCandidate& cand)
       : setup(s), ws(w), lim(l), c(cand), na(s.robot.dof()), n(s.robot.total_dof()),
         off_tool(s.object.grasp.translation()) {
     qa = c.q.head(na);
-    Jp = point_jacobian(qa);
+    Jp = point_jacobian(qa, &Z);
     // The object's acceleration in flight at the release state (gravity, plus drag if the flight
     // model has it): the tool point follows it through the window.
     p_rel = ws.tool.translation() + ws.tool.linear() * off_tool;
@@ -65,14 +71,32 @@ struct Arc {
     a_des = s.flight->acceleration({p_obj, v_obj});
   }
 
-  // Jacobian of the object centre's velocity (3 x na) at arm joints q; leaves ws at q.
-  Eigen::Matrix<double, 3, Eigen::Dynamic> point_jacobian(const Eigen::VectorXd& q) const {
+  // Jacobian of the object centre's velocity (3 x na) at arm joints q; leaves ws at q. `axes`:
+  // set to the angular rows (the joint axes, every arm joint being revolute).
+  Eigen::Matrix<double, 3, Eigen::Dynamic> point_jacobian(const Eigen::VectorXd& q,
+                                                          Eigen::Matrix<double, 3, Eigen::Dynamic>* axes = nullptr) const {
     Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, na);
     jacobian(setup.robot, ws, q, J);
+    if (axes) *axes = J.bottomRows<3>();
     const Eigen::Vector3d off = ws.tool.linear() * off_tool;
     Eigen::Matrix<double, 3, Eigen::Dynamic> P = J.topRows<3>();
     for (int k = 0; k < na; ++k) P.col(k) += J.block<3, 1>(3, k).cross(off);
     return P;
+  }
+
+  // Jdot(qd) qd of the object centre at qa, analytically: for revolute joints with axes z_k and
+  // point-Jacobian columns P_k = z_k x (p - o_k), d P_k / d q_j = z_min(j,k) x P_max(j,k), so
+  // Jdot qd = sum_jk qd_j qd_k z_min x P_max = sum_k (w_k + w_(k-1)) x P_k qd_k with the partial
+  // angular velocities w_k = sum_(j<=k) qd_j z_j. (Was a central difference of two Jacobians,
+  // 1e-10 relative; tested against it in tests/unit/test_robust_window_math.cpp.)
+  Eigen::Vector3d jdot_qd(const Vec& qd) const {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero(), w_prev = Eigen::Vector3d::Zero();
+    for (int k = 0; k < na; ++k) {
+      const Eigen::Vector3d w = w_prev + qd[k] * Z.col(k);
+      sum += (w + w_prev).cross(Jp.col(k)) * qd[k];
+      w_prev = w;
+    }
+    return sum;
   }
 };
 
@@ -136,7 +160,7 @@ Eigen::Vector3d iso_landing_direction(const Arc& arc, double box_z) {
 // min max_i |y_i| subject to A y = b (A: 3 x k), exactly: the LP's optimum lies at a vertex,
 // where at least k - 2 entries sit at +-t; enumerate the two free entries and the others' signs
 // (a 3x3 solve each) and keep the smallest feasible t. Falls back to the minimum 2-norm solution.
-Eigen::VectorXd minmax(const Eigen::MatrixXd& A, const Eigen::Vector3d& b) {
+Eigen::VectorXd minmax_enumerated(const Eigen::MatrixXd& A, const Eigen::Vector3d& b) {
   const int k = static_cast<int>(A.cols());
   Eigen::VectorXd best = A.completeOrthogonalDecomposition().solve(b);
   double best_t = best.cwiseAbs().maxCoeff();
@@ -168,6 +192,75 @@ Eigen::VectorXd minmax(const Eigen::MatrixXd& A, const Eigen::Vector3d& b) {
   return best;
 }
 
+// The same optimum through the LP's dual: max b.l subject to sum_i |a_i.l| <= 1, whose feasible
+// set is the polar of the zonotope sum_i [-1, 1] a_i; its vertices are the normals a_i x a_j of
+// the zonotope's facets, so t* = max over pairs of |b.n_ij| / sum_l |a_l.n_ij| (k(k-1)/2 ratios
+// of k dot products instead of k(k-1)/2 2^(k-2) 3x3 solves). The primal vertex follows from
+// complementary slackness: y_l = t* sign(a_l.n) for l != i, j, and the pair from the remaining
+// 3 x 2 system. Any degenerate case (another column orthogonal to n, a pair outside [-t*, t*],
+// a residual) falls back to the enumeration, as does t* not below the 2-norm solution's.
+Eigen::VectorXd minmax(const Eigen::MatrixXd& A, const Eigen::Vector3d& b) {
+  const int k = static_cast<int>(A.cols());
+  if (k < 3) return minmax_enumerated(A, b);
+  Eigen::VectorXd best = A.completeOrthogonalDecomposition().solve(b);
+  const double best_t = best.cwiseAbs().maxCoeff();
+  double t = -1;
+  int bi = -1, bj = -1;
+  Eigen::Vector3d bn = Eigen::Vector3d::Zero();
+  for (int i = 0; i < k; ++i)
+    for (int j = i + 1; j < k; ++j) {
+      const Eigen::Vector3d nrm = Eigen::Vector3d(A.col(i)).cross(Eigen::Vector3d(A.col(j)));
+      if (!(nrm.squaredNorm() > 1e-24 * A.col(i).squaredNorm() * A.col(j).squaredNorm())) continue;
+      double s = 0;
+      for (int l = 0; l < k; ++l) s += std::abs(A.col(l).dot(nrm));
+      if (!(s > 0)) continue;
+      const double r = std::abs(b.dot(nrm)) / s;
+      if (r > t) {
+        t = r;
+        bi = i;
+        bj = j;
+        bn = b.dot(nrm) >= 0 ? nrm : Eigen::Vector3d(-nrm);
+      }
+    }
+  if (bi < 0) return minmax_enumerated(A, b);
+  if (!(t < best_t)) return best;
+  // Columns in the facet's plane (a_l.n = 0, e.g. coplanar wrist columns) are at +-t with
+  // either sign on the optimal facet: each sign pattern is tried (the enumeration takes the first
+  // of equal t in its own order; either is an optimum).
+  Eigen::VectorXd y(k);
+  Eigen::Vector3d rest = b;
+  const double amax = A.colwise().norm().maxCoeff(), tiny = 1e-12 * bn.norm() * amax;
+  int planar[4], np = 0;
+  for (int l = 0; l < k; ++l) {
+    if (l == bi || l == bj) continue;
+    const double d = A.col(l).dot(bn);
+    if (!(std::abs(d) > tiny) && A.col(l).norm() > 1e-9 * amax) {
+      if (np == 4) return minmax_enumerated(A, b);
+      planar[np++] = l;
+      continue;
+    }
+    y[l] = d >= 0 ? t : -t;
+    rest -= y[l] * A.col(l);
+  }
+  Eigen::Matrix<double, 3, 2> M;
+  M << A.col(bi), A.col(bj);
+  const Eigen::Matrix2d MtM = M.transpose() * M;
+  for (int mask = 0; mask < (1 << np); ++mask) {
+    Eigen::Vector3d r = rest;
+    for (int m = 0; m < np; ++m) {
+      y[planar[m]] = (mask >> m) & 1 ? -t : t;
+      r -= y[planar[m]] * A.col(planar[m]);
+    }
+    const Eigen::Vector2d x = MtM.ldlt().solve(M.transpose() * r);
+    y[bi] = x[0];
+    y[bj] = x[1];
+    if (x.allFinite() && std::abs(x[0]) <= t * (1 + 1e-9) && std::abs(x[1]) <= t * (1 + 1e-9) &&
+        (A * y - b).norm() <= 1e-9 * (1 + b.norm()))
+      return y;
+  }
+  return minmax_enumerated(A, b);
+}
+
 // Joint motion through the window for a release joint velocity qd (Jp qd = v_rel): the least
 // acceleration relative to each joint's limit, qdd = D y with y the minimum-norm solution of
 // (Jp D) y = a - Jdot(qd) qd, D = diag(qdd_max) (the smallest sum of squared limit ratios), and
@@ -178,7 +271,7 @@ struct WindowAccel {
   Eigen::VectorXd dscale;  ///< qdd_max of the arm joints
   Eigen::MatrixXd A7, A8;  ///< Jp D, and [Jp D, -n_iso / lambda_ref]
   Eigen::Vector3d n_iso;
-  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> solve7, solve8;
+  Eigen::MatrixXd pinv7, pinv8;  ///< pseudo-inverses of A7, A8
   static constexpr double lambda_ref = 10.0;  // m/s^2 of deviation counted like one joint at its limit
 
   WindowAccel(const Arc& a, const Eigen::Vector3d& iso) : arc(a), n_iso(iso) {
@@ -186,25 +279,25 @@ struct WindowAccel {
     A7 = a.Jp * dscale.asDiagonal();
     A8.resize(3, a.na + 1);
     A8 << A7, -n_iso / lambda_ref;
-    solve7 = A7.completeOrthogonalDecomposition();
-    solve8 = A8.completeOrthogonalDecomposition();
+    // the minimum-norm solutions as matrices (the same as the decompositions' solve, formed once
+    // per candidate instead of per evaluation)
+    pinv7 = A7.completeOrthogonalDecomposition().pseudoInverse();
+    pinv8 = A8.completeOrthogonalDecomposition().pseudoInverse();
   }
 
   // Least 2-norm of the limit ratios when that stays within the limits (smallest accelerations
   // overall); otherwise the least largest ratio on the exact arc, then with the iso-landing
   // deviation (`exact` = false: the cheap 2-norm forms, for the null-space search).
-  Eigen::VectorXd operator()(const Eigen::VectorXd& qda, bool exact) const {
+  Vec operator()(const Vec& qda, bool exact) const {
     const int na = arc.na;
     const KinematicLimits& lim = arc.lim;
-    const double h = 1e-6;
-    const Eigen::Vector3d jdot_qd =
-        (arc.point_jacobian(arc.qa + h * qda) - arc.point_jacobian(arc.qa - h * qda)) / (2 * h) * qda;
-    const Eigen::Vector3d b = arc.a_des - jdot_qd;
-    Eigen::VectorXd y = solve7.solve(b);
+    const Eigen::Vector3d b = arc.a_des - arc.jdot_qd(qda);
+    Vec y(na);
+    y.noalias() = pinv7 * b;
     const bool iso = n_iso.squaredNorm() > 0;
     if (y.cwiseAbs().maxCoeff() <= 1 || !exact) {
-      if (y.cwiseAbs().maxCoeff() > 1 && iso) y = solve8.solve(b).head(na);
-      return dscale.asDiagonal() * y;
+      if (y.cwiseAbs().maxCoeff() > 1 && iso) y.noalias() = pinv8.topRows(na) * b;
+      return dscale.cwiseProduct(y);
     }
     // Exact: the interval of each joint's acceleration that keeps it, and the velocity and
     // position at both window ends, within the limits; centre c, half-width r; qdd = c + r x with
@@ -243,12 +336,12 @@ struct WindowAccel {
 // window, the run-up into it and the braking after it (at full deceleration, 25 % allowance for
 // the jerk ramp) leave the joint ranges. <= 1 with no penalty: the window's limits hold.
 struct Motion {
-  Eigen::VectorXd qd, qdd;
+  Vec qd, qdd;
   double ratio = std::numeric_limits<double>::infinity(), pos = std::numeric_limits<double>::infinity();
   double score() const { return ratio + 20 * std::max(0.0, pos); }
 };
 
-Motion evaluate(const Arc& arc, const WindowAccel& accel, const Eigen::VectorXd& qda, bool exact) {
+Motion evaluate(const Arc& arc, const WindowAccel& accel, const Vec& qda, bool exact) {
   const int na = arc.na, n = arc.n;
   const KinematicLimits& lim = arc.lim;
   const double w1 = arc.w1, w2 = arc.w2;
@@ -301,18 +394,26 @@ Motion best_release_motion(const Arc& arc, const WindowAccel& accel) {
   const Eigen::VectorXd u_min = Jv.completeOrthogonalDecomposition().solve(arc.v_rel);
   const Eigen::VectorXd u_cand = arc.c.qd.head(na).cwiseQuotient(vscale);
   Motion best = evaluate(arc, accel, arc.c.qd.head(na), true);
+  Vec tmp(na), qda(na);
+  // vscale (u0 + null_basis z), without temporaries
+  auto velocity = [&](const Eigen::VectorXd& u0, const Vec& z) -> const Vec& {
+    tmp.noalias() = null_basis * z;
+    tmp = u0 + tmp;
+    qda = vscale.cwiseProduct(tmp);
+    return qda;
+  };
   for (const Eigen::VectorXd& u0 : {u_min, u_cand}) {
-    Eigen::VectorXd z = Eigen::VectorXd::Zero(na - 3);
-    Motion cur = evaluate(arc, accel, vscale.asDiagonal() * (u0 + null_basis * z), false);
+    Vec z = Vec::Zero(na - 3);
+    Motion cur = evaluate(arc, accel, velocity(u0, z), false);
     for (double step = 0.25; step > 0.01; step *= 0.5) {
       bool improved = true;
       for (int it = 0; improved && it < 12; ++it) {
         improved = false;
         for (int k = 0; k < na - 3; ++k)
           for (double sgn : {1.0, -1.0}) {
-            Eigen::VectorXd zt = z;
+            Vec zt = z;
             zt[k] += sgn * step;
-            Motion mt = evaluate(arc, accel, vscale.asDiagonal() * (u0 + null_basis * zt), false);
+            Motion mt = evaluate(arc, accel, velocity(u0, zt), false);
             if (mt.score() < cur.score() - 1e-9) {
               cur = std::move(mt);
               z = zt;
@@ -411,42 +512,57 @@ TrajectoryResult approach(const Arc& arc, const JointState& start, const JointSt
 
 }  // namespace
 
-BuiltMotion gravity_following(const Setup& setup, RobotWorkspace& ws, const KinematicLimits& lim,
-                               const ThrowCandidate& c, const JointState& start, double w1n, double w2n,
-                               double box_z) {
+GravityWindow gravity_window(const Setup& setup, RobotWorkspace& ws, const KinematicLimits& lim, const ThrowCandidate& c,
+                             double w1n, double w2n, double box_z) {
+  GravityWindow gw;
+  auto fail = [&](BuiltMotion&& m) {
+    gw.ok = false;
+    gw.failure = std::move(m);
+    return std::move(gw);
+  };
   Arc arc(setup, ws, lim, c);
-  if (auto failed = place_window(arc, w1n, w2n)) return std::move(*failed);
+  if (auto failed = place_window(arc, w1n, w2n)) return fail(std::move(*failed));
   // The tolerated window is measured afterwards by flying releases, as for every plan.
   const WindowAccel accel(arc, iso_landing_direction(arc, box_z));
   const Motion mo = best_release_motion(arc, accel);
   const JointState sa = window_state(arc, mo, -arc.w1), sb = window_state(arc, mo, arc.w2);
   if (!mo.qd.allFinite() || !mo.qdd.allFinite())  // numerical breakdown: a rejection, never a throw
-    return fail_window(TrajectoryStatus::no_profile, Quantity::velocity, -1,
-                       "window: the release motion search gave a non-finite joint velocity or acceleration");
-  if (auto failed = window_limits(arc, mo, sa, sb)) return std::move(*failed);
+    return fail(fail_window(TrajectoryStatus::no_profile, Quantity::velocity, -1,
+                            "window: the release motion search gave a non-finite joint velocity or acceleration"));
+  if (auto failed = window_limits(arc, mo, sa, sb)) return fail(std::move(*failed));
+  const int n = arc.n;
+  gw.window = Trajectory(n);
+  for (int i = 0; i < n; ++i)
+    gw.window.append(i, JerkSegment{0.0, arc.w1 + arc.w2, sa.q[i], sa.qd[i], mo.qdd[i], 0.0});
+  gw.window.set_times(w1n, arc.w1 + arc.w2);
+  gw.sa = sa;
+  gw.sb = sb;
+  gw.w1n = w1n;
+  gw.ok = true;
+  return gw;
+}
+
+BuiltMotion complete_gravity_following(const Setup& setup, RobotWorkspace& ws, const KinematicLimits& lim,
+                                       const ThrowCandidate& c, const JointState& start, const GravityWindow& gw) {
   BuiltMotion out;
-  TrajectoryResult run_in = approach(arc, start, sa);
+  Arc arc(setup, ws, lim, c);  // (the approach's Cartesian check needs only the model and workspace)
+  TrajectoryResult run_in = approach(arc, start, gw.sa);
   if (!run_in.ok) {
     out.result = std::move(run_in);
     out.result.reason = "approach: to the window start: " + out.result.reason;
     out.part = MotionPart::approach;
     return out;
   }
-  TrajectoryResult brake = setup.trajectory->generate({sb, sb, true}, lim);
+  TrajectoryResult brake = setup.trajectory->generate({gw.sb, gw.sb, true}, lim);
   if (!brake.ok) {
     out.result = std::move(brake);
     out.result.reason = "braking: after the window: " + out.result.reason;
     out.part = MotionPart::braking;
     return out;
   }
-  const int n = arc.n;
-  Trajectory window(n);
-  for (int i = 0; i < n; ++i)
-    window.append(i, JerkSegment{0.0, arc.w1 + arc.w2, sa.q[i], sa.qd[i], mo.qdd[i], 0.0});
-  window.set_times(w1n, arc.w1 + arc.w2);
   Trajectory t = run_in.trajectory;
-  const double t_rel = t.duration() + w1n;
-  t.append_trajectory(window);
+  const double t_rel = t.duration() + gw.w1n;
+  t.append_trajectory(gw.window);
   t.append_trajectory(brake.trajectory);
   t.set_times(t_rel, t.duration());
   out.result.ok = true;
@@ -454,6 +570,14 @@ BuiltMotion gravity_following(const Setup& setup, RobotWorkspace& ws, const Kine
   out.result.trajectory = std::move(t);
   out.result.compute_seconds = run_in.compute_seconds + brake.compute_seconds;
   return out;
+}
+
+BuiltMotion gravity_following(const Setup& setup, RobotWorkspace& ws, const KinematicLimits& lim,
+                               const ThrowCandidate& c, const JointState& start, double w1n, double w2n,
+                               double box_z) {
+  GravityWindow gw = gravity_window(setup, ws, lim, c, w1n, w2n, box_z);
+  if (!gw.ok) return std::move(gw.failure);
+  return complete_gravity_following(setup, ws, lim, c, start, gw);
 }
 
 }  // namespace throwkit::planning

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "stages.hpp"
 
@@ -80,6 +81,13 @@ class GravityFollowingMotion final : public MotionBuilder {
     return gravity_following(in_.setup, in_.ws.robot, in_.limits, c, in_.query.current, w1_, w2_,
                              in_.query.box.center.z());
   }
+  /// The two steps of build (stages.hpp, GravityWindow).
+  GravityWindow window(const ThrowCandidate& c) const {
+    return gravity_window(in_.setup, in_.ws.robot, in_.limits, c, w1_, w2_, in_.query.box.center.z());
+  }
+  BuiltMotion complete(const ThrowCandidate& c, const GravityWindow& gw) const {
+    return complete_gravity_following(in_.setup, in_.ws.robot, in_.limits, c, in_.query.current, gw);
+  }
   MotionPart part_at(double t, double t_rel) const override {
     return t < t_rel - w1_ - 1e-9 ? MotionPart::approach : t > t_rel + w2_ + 1e-9 ? MotionPart::braking : MotionPart::window;
   }
@@ -136,6 +144,17 @@ struct OrderedPolicy {
   }
 };
 
+// Whether a candidate whose window alone measures `est` could still be selected over `best`
+// (SelectionCost::better_than of its full trajectory's cost): `est` is the same measurement on
+// the same window states, sampled at times that differ from the full trajectory's by rounding, so
+// it is compared with slack (a share 1e-6 lower, a margin 1e-9 m lower; a window step changes
+// the share by step / window, 2 % at the defaults).
+bool could_beat(const SelectionCost& est, const SelectionCost& best) {
+  if (est.covered > best.covered + SelectionCost::kShareResolution) return true;
+  if (est.covered < best.covered - 1e-6) return false;
+  return est.value < best.value + 1e-9;
+}
+
 // One query's search: the stages every search runs per candidate, and the result.
 class Search {
  public:
@@ -156,6 +175,11 @@ class Search {
     BuiltMotion built = motion_.build(c, level);
     out.trajectories_ms += ms_since(tt);
     ++out.trajectories;
+    return land(std::move(built), res, lc);
+  }
+
+  // generate_and_land for a motion built by the caller (its time and count already added).
+  bool land(BuiltMotion built, TrajectoryResult& res, LandingCheck& lc) {
     res = std::move(built.result);
     if (!res.ok) {
       const std::string& source = built.part == MotionPart::window ? kGravityFollowing : in.setup.trajectory->alias();
@@ -222,11 +246,32 @@ class Search {
     if (rank == OrderedPolicy::Rank::landing_margin) return {1, -lc.margin};
     // the covered share of the required window; the duration, or the least in-box margin over the
     // window's releases, breaks ties
+    return window_cost(rank, traj, false);
+  }
+
+  // The window part of cost(); `window_only`: traj is a GravityWindow's window alone (its ends are
+  // the required window's, sampled up to rounding).
+  SelectionCost window_cost(OrderedPolicy::Rank rank, const Trajectory& traj, bool window_only) const {
+    const double t_rel = traj.target_time();
     const WindowResult win = tolerated_window(in.setup, in.ws.robot, traj, in.query.box, t_rel, t_rel - w1_,
-                                              t_rel + w2_, in.options.window_step, in.options.landing_tolerance);
+                                              t_rel + w2_, in.options.window_step, in.options.landing_tolerance,
+                                              window_only);
     const double need = std::max(w1_ + w2_, 1e-9);
     const double covered = (std::min(win.end, t_rel + w2_) - std::max(win.begin, t_rel - w1_)) / need;
     return {std::clamp(covered, 0.0, 1.0), rank == OrderedPolicy::Rank::window_then_margin ? -win.min_margin : t_rel};
+  }
+
+  // could_beat for a GravityWindow's window alone: when the best covers the whole window, a
+  // window release landing with a margin below the best's least margin (1e-9 m slack) rules the
+  // candidate out after a few flights; otherwise the window is measured in full.
+  bool window_could_beat(OrderedPolicy::Rank rank, const Trajectory& window, const SelectionCost& best) const {
+    if (rank == OrderedPolicy::Rank::window_then_margin && best.covers_all()) {
+      const double t_rel = window.target_time();
+      if (window_margin_below(in.setup, in.ws.robot, window, in.query.box, t_rel - w1_, t_rel + w2_,
+                              in.options.window_step, in.options.landing_tolerance, -best.value - 1e-9))
+        return false;
+    }
+    return could_beat(window_cost(rank, window, true), best);
   }
 
   void select(std::size_t idx, Trajectory traj, const LandingCheck& lc) {
@@ -311,8 +356,11 @@ void best_first_search(Search& s) {
 }
 
 // Candidates in order, each generated (re-timed while the Cartesian cap breaks and levels are
-// left) and verified; the best by the policy's cost.
-void ordered_search(Search& s, const OrderedPolicy& policy) {
+// left) and verified; the best by the policy's cost. With `robust` (the delay-robust motion and
+// the window-then-margin cost, not exhaustive) a candidate's window is built first and, once a
+// best exists, measured alone: a window that cannot beat the best (could_beat) is not completed
+// (approach, braking), verified or checked, since it could not be selected (counted as pruned).
+void ordered_search(Search& s, const OrderedPolicy& policy, const GravityFollowingMotion* robust = nullptr) {
   SelectionCost best;
   for (const Scored& sc : s.in.order) {
     if (s.out.best >= 0 && policy.done(best, sc.bound)) break;
@@ -324,6 +372,32 @@ void ordered_search(Search& s, const OrderedPolicy& policy) {
     TrajectoryResult res;
     LandingCheck lc;
     bool verified = false;
+    if (robust) {
+      auto tt = Clock::now();
+      GravityWindow gw = robust->window(c);
+      ++s.out.trajectories;
+      bool pass = gw.ok;
+      if (pass && s.out.best >= 0) pass = s.window_could_beat(policy.rank, gw.window, best);
+      BuiltMotion built;
+      if (pass) built = robust->complete(c, gw);
+      s.out.trajectories_ms += ms_since(tt);
+      if (!gw.ok) {
+        s.land(std::move(gw.failure), res, lc);  // tallies the window's failure
+        continue;
+      }
+      if (!pass) {
+        ++s.out.pruned;
+        continue;
+      }
+      if (!s.land(std::move(built), res, lc)) continue;
+      if (!s.verify_and_check(c, res.trajectory, res.trajectory.target_time(), nullptr)) continue;
+      const SelectionCost cost = s.cost(policy.rank, res.trajectory, lc);
+      if (s.out.best < 0 || cost.better_than(best)) {
+        best = cost;
+        s.select(sc.idx, std::move(res.trajectory), lc);
+      }
+      continue;
+    }
     for (int level = 0; level >= 0;) {
       if (level > 0 && policy.budgeted && !s.budget_left()) {
         s.out.budget_hit = true;
@@ -361,6 +435,8 @@ SearchResult search(const SearchInput& in) {
   const GravityFollowingMotion robust(in, w1, w2);
   Search s(in, o.robust ? static_cast<const MotionBuilder&>(robust) : generator, retime, vopt, w1, w2);
   if (!o.exhaustive && !o.robust && o.cost == PlannerOptions::Cost::ShortestDuration) best_first_search(s);
+  else if (!o.exhaustive && o.robust && o.cost == PlannerOptions::Cost::LargestMargin)
+    ordered_search(s, OrderedPolicy::from(o), &robust);
   else ordered_search(s, OrderedPolicy::from(o));
   return std::move(s.out);
 }

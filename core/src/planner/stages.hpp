@@ -107,8 +107,21 @@ void order_candidates(std::vector<Scored>& order, const std::vector<ThrowCandida
 Eigen::Vector3d base_shift_at(const Setup& setup, const Trajectory& traj, double t);
 
 /// tolerated_window (planner.hpp) with the caller's workspace.
+/// `clamp_ends`: sample times up to 1e-9 s outside [0, duration] are moved onto its ends instead of
+/// counting as misses (for a window-only trajectory whose ends are the required window's).
 WindowResult tolerated_window(const Setup& setup, RobotWorkspace& ws, const Trajectory& traj, const TargetBox& box,
-                              double t_rel, double req_begin, double req_end, double step, double tolerance);
+                              double t_rel, double req_begin, double req_end, double step, double tolerance,
+                              bool clamp_ends = false);
+
+/// The number of tolerated_window's spread samples over [req_begin, req_end]: one every `step`,
+/// both ends included (at least 2).
+int window_samples(double req_begin, double req_end, double step);
+
+/// Whether a release at one of tolerated_window's spread samples over [req_begin, req_end] (the
+/// same times, moved onto the trajectory's ends when up to 1e-9 s outside) lands with an in-box
+/// margin below `threshold` (m): then the window's least margin is below it. Stops at the first.
+bool window_margin_below(const Setup& setup, RobotWorkspace& ws, const Trajectory& traj, const TargetBox& box,
+                         double req_begin, double req_end, double step, double tolerance, double threshold);
 
 // ---- robust_release.cpp
 
@@ -126,6 +139,22 @@ struct BuiltMotion {
 /// release in the window leaves the object on the same flight. `box_z`: opening height (m).
 BuiltMotion gravity_following(const Setup& setup, RobotWorkspace& ws, const KinematicLimits& limits,
                                const ThrowCandidate& c, const JointState& start, double w1n, double w2n, double box_z);
+
+/// gravity_following in two steps: the window part alone (the release motion through
+/// [t_rel - w1n, t_rel + w2n], a trajectory of its own with target time w1n), which fixes
+/// everything the delay-robust selection cost measures; then the approach to it and the braking
+/// after it. `failure` holds the window's failure when !ok.
+struct GravityWindow {
+  bool ok = false;
+  BuiltMotion failure;
+  Trajectory window;
+  JointState sa, sb;  ///< the window's first and last state
+  double w1n = 0;
+};
+GravityWindow gravity_window(const Setup& setup, RobotWorkspace& ws, const KinematicLimits& limits,
+                             const ThrowCandidate& c, double w1n, double w2n, double box_z);
+BuiltMotion complete_gravity_following(const Setup& setup, RobotWorkspace& ws, const KinematicLimits& limits,
+                                       const ThrowCandidate& c, const JointState& start, const GravityWindow& gw);
 
 // ---- search.cpp
 
@@ -147,6 +176,7 @@ struct SearchResult {
   Trajectory trajectory;
   LandingCheck landing;
   int trajectories = 0;     ///< trajectory computations
+  int pruned = 0;           ///< delay-robust candidates whose window alone could not beat the best
   bool budget_hit = false;  ///< max_trajectories left a candidate or a re-timed variant untried
   double trajectories_ms = 0, verification_ms = 0, checks_ms = 0;
 };
