@@ -21,6 +21,8 @@
 // sample, time_to_height) takes at most kMaxSteps integrator steps, else it throws
 // throwkit::Error naming the drag constant.
 #include <array>
+#include <atomic>
+#include <cstdint>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <sstream>
@@ -73,6 +75,8 @@ class DragFlight : public throwkit::FlightModel {
     rel_tol_ = params.get_double_in("rel_tol", 1e-12, 1e-16, 1e-3);
     params.finish();
     k_ = rho_ * cd_ * area_ / (2.0 * mass_);
+    static std::atomic<std::uint64_t> next_id{1};
+    id_ = next_id++;
     // An explicit integrator needs steps of about 1 / (k |v|): a flight of T s at v m/s takes
     // ~k v T steps. Above kMaxDrag (terminal speed sqrt(g / k) below ~0.1 m/s: a feather, not a
     // throwable object) the BRT's thousands of flights would take hours; refuse it here.
@@ -134,8 +138,26 @@ class DragFlight : public throwkit::FlightModel {
         std::to_string(area_) + " m^2); check the object's mass, drag_coefficient and reference_area");
   }
 
+  // The landing pattern of every caller (the matcher's shooting, the planner's landing check) is
+  // time_to_height(s, z) then propagate(s, t) with the t it returned: time_to_height keeps the
+  // state it found at t (dense output at the crossing, within the tolerance) and propagate of the
+  // same s and t returns it instead of integrating the flight again. Per thread (the BRT and
+  // hedgehog builds fly in parallel); any other call integrates as before.
+  struct LastCrossing {
+    bool valid = false;
+    std::uint64_t model = 0;  // the configured instance's id_ (an address may be reused)
+    State s0{}, xt{};
+    double t = 0;
+  };
+  static LastCrossing& last_crossing() {
+    thread_local LastCrossing memo;
+    return memo;
+  }
+
   throwkit::ObjectState do_propagate(const throwkit::ObjectState& s, double t) const override {
     State x = pack(s);
+    const LastCrossing& memo = last_crossing();
+    if (memo.valid && id_ != 0 && memo.model == id_ && memo.t == t && memo.s0 == x) return unpack(memo.xt);
     double h = t > 0 ? std::min(0.01, t) : std::max(-0.01, t);
     // integrate_adaptive's loop (same steps), with the step count bounded
     auto stepper = odeint::make_controlled(abs_tol_, rel_tol_, Stepper());
@@ -194,7 +216,14 @@ class DragFlight : public throwkit::FlightModel {
           stepper.calc_state(mid, x);
           (x[2] > z ? lo : hi) = mid;
         }
-        return 0.5 * (lo + hi);
+        const double tc = 0.5 * (lo + hi);
+        LastCrossing& memo = last_crossing();
+        memo.model = id_;
+        memo.s0 = pack(s);
+        memo.t = tc;
+        stepper.calc_state(tc, memo.xt);
+        memo.valid = true;
+        return tc;
       }
       z_prev = x[2];
     }
@@ -203,6 +232,7 @@ class DragFlight : public throwkit::FlightModel {
 
   double mass_ = 1, cd_ = 0, area_ = 0, rho_ = 1.204, g_ = 9.81, k_ = 0;
   double abs_tol_ = 1e-12, rel_tol_ = 1e-12;
+  std::uint64_t id_ = 0;  ///< set by configure (0: never configured, never memoised)
 };
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "throwkit/dof.hpp"
 #include "throwkit/error.hpp"
@@ -39,6 +40,18 @@ double first_surface_contact(const FlightModel& flight, const ObjectModel& objec
   const double path = s.v.norm() * span + 0.5 * g * span * span;
   const int steps = std::clamp(static_cast<int>(std::ceil(path / kFlightCheckStep)), 8, 100000);
   const double dt = span / steps;
+  if (!flight.capabilities().closed_form) {
+    // an integrated flight: one dense-output pass instead of `steps` integrations from rest
+    thread_local std::vector<ObjectState> path_states;
+    path_states.resize(static_cast<std::size_t>(steps) + 1);
+    flight.sample(s, dt, steps, path_states);
+    for (int k = 0; k <= steps; ++k)
+      if (surface_distance(surface, path_states[k].p - origin) < r) {
+        at = path_states[k].p;
+        return t0 + k * dt;
+      }
+    return NAN;
+  }
   for (int k = 0; k <= steps; ++k) {
     if (k > 0) s = flight.propagate(s, dt);
     if (surface_distance(surface, s.p - origin) < r) {
