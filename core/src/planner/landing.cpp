@@ -151,11 +151,13 @@ WindowResult tolerated_window(const Setup& setup, RobotWorkspace& ws, const Traj
     t = std::clamp(t, 0.0, dur);
     return true;
   };
-  auto lands = [&](double t, Eigen::Vector3d* at) {
+  // `surface`: whether in_box (the return value) must account for the mounting surface; the
+  // landing point and margin do not depend on it
+  auto lands = [&](double t, Eigen::Vector3d* at, bool surface = true) {
     if (!inside(t)) return false;
     release_state_at(setup, ws, traj, t, p, v);
-    LandingCheck c = check_landing(*setup.flight, setup.object, box, p, v, tolerance, &setup.config.env.mounting,
-                                   base_shift_at(setup, traj, t));
+    LandingCheck c = check_landing(*setup.flight, setup.object, box, p, v, tolerance,
+                                   surface ? &setup.config.env.mounting : nullptr, base_shift_at(setup, traj, t));
     last_margin = c.margin;
     if (at) *at = c.landing;
     return c.in_box;
@@ -173,7 +175,7 @@ WindowResult tolerated_window(const Setup& setup, RobotWorkspace& ws, const Traj
     double t = req_begin + (req_end - req_begin) * i / (k - 1);
     if (!inside(t)) continue;
     Eigen::Vector3d at;
-    lands(t, &at);
+    lands(t, &at, false);  // only the landing point and margin are used here
     pts.push_back(at);
     w.min_margin = pts.size() == 1 ? last_margin : std::min(w.min_margin, last_margin);
   }
