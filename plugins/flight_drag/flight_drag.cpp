@@ -21,8 +21,8 @@
 // sample, time_to_height) takes at most kMaxSteps integrator steps, else it throws
 // throwkit::Error naming the drag constant.
 #include <array>
-#include <atomic>
-#include <cstdint>
+#include <mutex>
+#include <thread>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <sstream>
@@ -75,8 +75,9 @@ class DragFlight : public throwkit::FlightModel {
     rel_tol_ = params.get_double_in("rel_tol", 1e-12, 1e-16, 1e-3);
     params.finish();
     k_ = rho_ * cd_ * area_ / (2.0 * mass_);
-    static std::atomic<std::uint64_t> next_id{1};
-    id_ = next_id++;
+    // new parameters: what was kept belongs to the old ones
+    std::lock_guard<std::mutex> lock(crossing_mutex_);
+    for (LastCrossing& c : crossings_) c.valid = false;
     // An explicit integrator needs steps of about 1 / (k |v|): a flight of T s at v m/s takes
     // ~k v T steps. Above kMaxDrag (terminal speed sqrt(g / k) below ~0.1 m/s: a feather, not a
     // throwable object) the BRT's thousands of flights would take hours; refuse it here.
@@ -142,22 +143,39 @@ class DragFlight : public throwkit::FlightModel {
   // time_to_height(s, z) then propagate(s, t) with the t it returned: time_to_height keeps the
   // state it found at t (dense output at the crossing, within the tolerance) and propagate of the
   // same s and t returns it instead of integrating the flight again. Per thread (the BRT and
-  // hedgehog builds fly in parallel); any other call integrates as before.
+  // hedgehog builds fly in parallel: one slot per calling thread, under a mutex held only to copy
+  // a slot); any other call integrates as before.
   struct LastCrossing {
     bool valid = false;
-    std::uint64_t model = 0;  // the configured instance's id_ (an address may be reused)
+    std::thread::id thread;
     State s0{}, xt{};
     double t = 0;
   };
-  static LastCrossing& last_crossing() {
-    thread_local LastCrossing memo;
-    return memo;
+  static constexpr int kCrossingSlots = 8;
+  bool recall_crossing(const State& s0, double t, State& xt) const {
+    const std::thread::id me = std::this_thread::get_id();
+    std::lock_guard<std::mutex> lock(crossing_mutex_);
+    for (const LastCrossing& c : crossings_)
+      if (c.valid && c.thread == me) {
+        if (c.t != t || c.s0 != s0) return false;
+        xt = c.xt;
+        return true;
+      }
+    return false;
+  }
+  void keep_crossing(const State& s0, double t, const State& xt) const {
+    const std::thread::id me = std::this_thread::get_id();
+    std::lock_guard<std::mutex> lock(crossing_mutex_);
+    LastCrossing* slot = nullptr;
+    for (LastCrossing& c : crossings_)
+      if (c.valid && c.thread == me) slot = &c;
+    if (!slot) slot = &crossings_[static_cast<std::size_t>(next_slot_++ % kCrossingSlots)];
+    *slot = {true, me, s0, xt, t};
   }
 
   throwkit::ObjectState do_propagate(const throwkit::ObjectState& s, double t) const override {
     State x = pack(s);
-    const LastCrossing& memo = last_crossing();
-    if (memo.valid && id_ != 0 && memo.model == id_ && memo.t == t && memo.s0 == x) return unpack(memo.xt);
+    if (State xt; recall_crossing(x, t, xt)) return unpack(xt);
     double h = t > 0 ? std::min(0.01, t) : std::max(-0.01, t);
     // integrate_adaptive's loop (same steps), with the step count bounded
     auto stepper = odeint::make_controlled(abs_tol_, rel_tol_, Stepper());
@@ -217,12 +235,9 @@ class DragFlight : public throwkit::FlightModel {
           (x[2] > z ? lo : hi) = mid;
         }
         const double tc = 0.5 * (lo + hi);
-        LastCrossing& memo = last_crossing();
-        memo.model = id_;
-        memo.s0 = pack(s);
-        memo.t = tc;
-        stepper.calc_state(tc, memo.xt);
-        memo.valid = true;
+        State xt;
+        stepper.calc_state(tc, xt);
+        keep_crossing(pack(s), tc, xt);
         return tc;
       }
       z_prev = x[2];
@@ -232,7 +247,9 @@ class DragFlight : public throwkit::FlightModel {
 
   double mass_ = 1, cd_ = 0, area_ = 0, rho_ = 1.204, g_ = 9.81, k_ = 0;
   double abs_tol_ = 1e-12, rel_tol_ = 1e-12;
-  std::uint64_t id_ = 0;  ///< set by configure (0: never configured, never memoised)
+  mutable std::mutex crossing_mutex_;
+  mutable std::array<LastCrossing, kCrossingSlots> crossings_{};
+  mutable unsigned next_slot_ = 0;
 };
 
 }  // namespace

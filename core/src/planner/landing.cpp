@@ -42,8 +42,7 @@ double first_surface_contact(const FlightModel& flight, const ObjectModel& objec
   const double dt = span / steps;
   if (!flight.capabilities().closed_form) {
     // an integrated flight: one dense-output pass instead of `steps` integrations from rest
-    thread_local std::vector<ObjectState> path_states;
-    path_states.resize(static_cast<std::size_t>(steps) + 1);
+    std::vector<ObjectState> path_states(static_cast<std::size_t>(steps) + 1);
     flight.sample(s, dt, steps, path_states);
     for (int k = 0; k <= steps; ++k)
       if (surface_distance(surface, path_states[k].p - origin) < r) {
