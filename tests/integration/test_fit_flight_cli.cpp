@@ -48,3 +48,26 @@ TEST(FitFlightCli, BadCsvExitsWithLineAndColumn) {
   EXPECT_NE(text.find(":3: column 'x' (column 3)"), std::string::npos) << text;
   std::filesystem::remove(bad);
 }
+
+// `throwkit fit-delay` on gripper timestamps: the JSON window holds the delays and --out writes
+// an object whose release_delay is that window.
+TEST(FitDelayCli, TimestampsJsonAndOut) {
+  const auto csv = std::filesystem::temp_directory_path() / "throwkit_cli_delays.csv";
+  std::ofstream(csv) << "throw,t_command,t_open\nA,1.0,1.05\nB,2.0,2.10\nC,3.0,3.08\nD,4.0,4.12\nE,5.0,5.07\n";
+  const std::string out = (std::filesystem::temp_directory_path() / "throwkit_cli_ball_delay.yaml").string();
+  int code = 0;
+  const std::string text = throwkit::test::run(kCli + " fit-delay --landings " + csv.string() + " --object " + kSrc +
+                                                   "/objects/ball.yaml --coverage 0.5 --json --out " + out,
+                                               code);
+  ASSERT_EQ(code, 0) << text;
+  const auto j = nlohmann::json::parse(text);
+  EXPECT_EQ(j.at("form"), "timestamps");
+  EXPECT_NEAR(double(j.at("delay").at("median")), 0.08, 1e-9);
+  EXPECT_NEAR(double(j.at("window").at("min")), 0.07, 1e-9);  // quantile 0.25 of 50,70,80,100,120 ms
+  EXPECT_NEAR(double(j.at("window").at("max")), 0.10, 1e-9);  // quantile 0.75
+  const throwkit::ObjectModel o = throwkit::load_object_model(out);
+  EXPECT_NEAR(o.release_delay_min, 0.07, 1e-9);
+  EXPECT_NEAR(o.release_delay_max, 0.10, 1e-9);
+  std::filesystem::remove(out);
+  std::filesystem::remove(csv);
+}
