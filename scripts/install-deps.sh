@@ -15,7 +15,7 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
   libtbb-dev
-  libceres-dev
+  libceres-dev libopencv-ml-dev
   coinor-libclp-dev glpk-utils libglpk-dev
   python3 python3-jsonschema
   pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib

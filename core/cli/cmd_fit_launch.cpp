@@ -2,7 +2,9 @@
 //                     [--split 0.7,0.15] [--seed 1] [--json]`
 //   Fits the learned launch model of the pneumatic tool (ridge regression on polynomial features,
 //   throwkit_pneumatic/launch_model.hpp) per object of a throw log and reports train / validation /
-//   test RMSE.
+//   test RMSE. With --network it also trains the neural-network launch model
+//   (throwkit_apps/launch_network.hpp) on the same split, reports both models' test errors and
+//   which is better, and checks the network's inverse (monotonicity, round trip).
 // `throwkit make-throw-log --out F.csv [--tool T.yaml] [--objects a.yaml,b.yaml] [--rows 120]
 //                         [--seed 7] [--speed-noise 0.05] [--distance-noise 0.03]`
 //   Writes a SYNTHETIC throw log: the physics launch model plus Gaussian noise (seeded), the
@@ -22,6 +24,7 @@
 #include "throwkit_pneumatic/launch_model.hpp"
 #include "throwkit_pneumatic/throw_log.hpp"
 #include "throwkit_pneumatic/tool.hpp"
+#include "throwkit_apps/launch_network.hpp"
 
 namespace throwkit::cli {
 namespace {
@@ -32,7 +35,35 @@ struct FitOptions {
   int degree = 2;
   unsigned seed = 1;
   bool json = false;
+  bool network = false;
+  int folds = 5;
+  std::string save_network;
 };
+
+// The network beside the ridge model of one object: same rows, same split (launch_network.hpp).
+nlohmann::json network_json(const std::vector<ThrowLogRow>& rows, const FitOptions& o, const LearnedFitOptions& fo,
+                            const FitReport& ridge) {
+  std::vector<learning::LaunchSample> s;
+  for (const auto& r : rows)
+    if (fo.object.empty() || r.object == fo.object)
+      s.push_back({r.pressure_bar, r.valve_ms, r.tool_height, r.tool_pitch_deg, o.target == "exit_speed" ? r.exit_speed : r.distance});
+  learning::LaunchNetworkOptions no;
+  no.train = fo.train;
+  no.validation = fo.validation;
+  no.seed = o.seed;
+  no.folds = o.folds;
+  const auto net = learning::LaunchNetwork::fit(s, no, o.log);
+  const auto& r = net.report();
+  if (!o.save_network.empty()) net.save(o.save_network + "/launch_network_" + fo.object + ".yml");
+  return {{"hidden", r.hidden},
+          {"folds", o.folds},
+          {"cv_rmse", r.cv_rmse},
+          {"rmse", {{"train", r.rmse_train}, {"validation", r.rmse_validation}, {"test", r.rmse_test}}},
+          {"max_abs_test", r.max_abs_test},
+          {"inverse", {{"monotone", r.monotone}, {"pressure_range_bar", {r.pressure_min, r.pressure_max}},
+                       {"output_range", {r.output_min, r.output_max}}, {"round_trip_max_error_bar", r.inverse_max_error_bar}}},
+          {"better", r.rmse_test < ridge.rmse_test ? "network" : "ridge"}};
+}
 
 void run_fit(const FitOptions& o) {
   const auto rows = read_throw_log(o.log);
@@ -67,6 +98,7 @@ void run_fit(const FitOptions& o) {
                    {"rmse", {{"train", r.rmse_train}, {"validation", r.rmse_validation}, {"test", r.rmse_test}}},
                    {"max_abs_test", r.max_abs_test},
                    {"pressure_range_bar", {r.pressure_min, r.pressure_max}}});
+    if (o.network) out.back()["network"] = network_json(rows, o, fo, r);
   }
   if (o.json) {
     print_json(rounded({{"schema_version", kOutputSchemaVersion}, {"log", o.log}, {"models", out}}));
@@ -82,6 +114,12 @@ void run_fit(const FitOptions& o) {
               << "\n    RMSE train " << double(j["rmse"]["train"]) << " " << unit << ", validation "
               << double(j["rmse"]["validation"]) << " " << unit << ", test " << double(j["rmse"]["test"]) << " "
               << unit << " (max |error| on test " << double(j["max_abs_test"]) << " " << unit << ")\n";
+    if (!j.contains("network")) continue;
+    const auto& n = j["network"];
+    std::cout << "    network (hidden " << n["hidden"] << ", " << n["folds"] << "-fold CV): RMSE train "
+              << double(n["rmse"]["train"]) << ", validation " << double(n["rmse"]["validation"]) << ", test "
+              << double(n["rmse"]["test"]) << " " << unit << "; inverse " << (n["inverse"]["monotone"] ? "monotone" : "NOT monotone")
+              << "; better on test: " << std::string(n["better"]) << "\n";
   }
 }
 
@@ -131,6 +169,11 @@ const CommandRegistration reg(60, [](CLI::App& app) {
   f->add_option("--degree", fo->degree, "Polynomial degree 1..3 (default 2)")->check(CLI::Range(1, 3));
   f->add_option("--split", fo->split, "Train and validation shares (default 0.7,0.15; test: the rest)");
   f->add_option("--seed", fo->seed, "Seed of the shuffle before the split (default 1)");
+  f->add_flag("--network", fo->network,
+              "Also train the neural-network model (OpenCV ANN_MLP) on the same split; report both and the better");
+  f->add_option("--folds", fo->folds, "k of the network's k-fold cross-validation (default 5)")->check(CLI::Range(2, 20));
+  f->add_option("--save-network", fo->save_network, "Folder to save each object's network to (launch_network_<object>.yml)")
+      ->check(CLI::ExistingDirectory);
   f->add_flag("--json", fo->json, "Print JSON");
   f->callback([fo] { run_fit(*fo); });
 

@@ -1,5 +1,5 @@
 # throwkit_learning: learned models from recorded throws (issue 22): flight system
-# identification (Ceres, Debian libceres-dev), the release delay from landings. On the core
+# identification (Ceres, Debian libceres-dev), the release delay from landings, the pneumatic launch network (OpenCV ml). On the core
 # library only. throwkit_learning_mujoco (static, when MuJoCo is found) makes SYNTHETIC tracks in
 # MuJoCo with its own fluid model, for validation; throwkit-make-tracks is its command.
 find_package(Ceres REQUIRED)
@@ -7,6 +7,13 @@ add_library(throwkit_learning SHARED src/flight_tracks.cpp src/flight_fit.cpp sr
 target_link_libraries(throwkit_learning PUBLIC throwkit_core PRIVATE Ceres::ceres)
 target_include_directories(throwkit_learning PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 throwkit_app_library(throwkit_learning learning)
+# The launch network: OpenCV's ml module (Debian libopencv-ml-dev, which ships no CMake package).
+find_path(THROWKIT_OPENCV_INCLUDE opencv2/ml.hpp PATH_SUFFIXES opencv4 REQUIRED)
+find_library(THROWKIT_OPENCV_ML opencv_ml REQUIRED)
+find_library(THROWKIT_OPENCV_CORE opencv_core REQUIRED)
+target_sources(throwkit_learning PRIVATE src/launch_network.cpp)
+target_include_directories(throwkit_learning SYSTEM PRIVATE ${THROWKIT_OPENCV_INCLUDE})
+target_link_libraries(throwkit_learning PRIVATE ${THROWKIT_OPENCV_ML} ${THROWKIT_OPENCV_CORE})
 
 find_package(mujoco CONFIG QUIET)
 if(mujoco_FOUND)
