@@ -99,7 +99,7 @@ TEST(DelayFit, LandingsFlownInMujocoRecoverTheDrawnDelays) {
     const Eigen::Vector3d v = speed * Eigen::Vector3d(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
     // centripetal acceleration of a swinging arm, perpendicular to v in the throwing plane (assumed 6 m/s^2)
     const Eigen::Vector3d a = 6.0 * Eigen::Vector3d(std::sin(pitch) * std::cos(yaw), std::sin(pitch) * std::sin(yaw), -std::cos(pitch));
-    const auto path = mujoco_flight(m, p + v * d + 0.5 * a * d * d, v + a * d, 1e-3, 3000);
+    const auto path = mujoco_flight(m, p + v * d + 0.5 * a * d * d, v + a * d, 1e-3, 3000, 0.0);
     Eigen::Vector3d land = path.back();
     for (size_t k = 1; k < path.size(); ++k)
       if (path[k - 1].z() >= 0 && path[k].z() < 0) {

@@ -3,7 +3,7 @@
 # library only. throwkit_learning_mujoco (static, when MuJoCo is found) makes SYNTHETIC tracks in
 # MuJoCo with its own fluid model, for validation; throwkit-make-tracks is its command.
 find_package(Ceres REQUIRED)
-add_library(throwkit_learning SHARED src/flight_tracks.cpp src/flight_fit.cpp src/fitted_object.cpp src/delay_fit.cpp)
+add_library(throwkit_learning SHARED src/flight_tracks.cpp src/flight_fit.cpp src/fitted_object.cpp src/delay_fit.cpp src/landing_correction.cpp)
 target_link_libraries(throwkit_learning PUBLIC throwkit_core PRIVATE Ceres::ceres)
 target_include_directories(throwkit_learning PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 throwkit_app_library(throwkit_learning learning)
@@ -17,12 +17,15 @@ target_link_libraries(throwkit_learning PRIVATE ${THROWKIT_OPENCV_ML} ${THROWKIT
 
 find_package(mujoco CONFIG QUIET)
 if(mujoco_FOUND)
-  add_library(throwkit_learning_mujoco STATIC tools/mujoco_tracks.cpp)
+  add_library(throwkit_learning_mujoco STATIC tools/mujoco_tracks.cpp tools/online_correction.cpp)
   target_include_directories(throwkit_learning_mujoco PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
   target_link_libraries(throwkit_learning_mujoco PUBLIC throwkit_learning PRIVATE mujoco::mujoco)
   target_compile_options(throwkit_learning_mujoco PRIVATE ${THROWKIT_WARNINGS})
   add_executable(throwkit-make-tracks tools/make_tracks.cpp)
   target_link_libraries(throwkit-make-tracks PRIVATE throwkit_learning_mujoco CLI11::CLI11)
   target_compile_options(throwkit-make-tracks PRIVATE ${THROWKIT_WARNINGS})
-  set_target_properties(throwkit-make-tracks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  add_executable(throwkit-online-correction tools/online_correction_main.cpp)
+  target_link_libraries(throwkit-online-correction PRIVATE throwkit_learning_mujoco CLI11::CLI11)
+  target_compile_options(throwkit-online-correction PRIVATE ${THROWKIT_WARNINGS})
+  set_target_properties(throwkit-make-tracks throwkit-online-correction PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endif()

@@ -80,12 +80,12 @@ void fly(const mjModel* m, const Eigen::Vector3d& p0, const Eigen::Vector3d& v0,
 }  // namespace
 
 std::vector<Eigen::Vector3d> mujoco_flight(const MujocoTrackOptions& o, const Eigen::Vector3d& p0, const Eigen::Vector3d& v0,
-                                           double dt, int steps) {
+                                           double dt, int steps, double stop_below) {
   const ModelPtr m = compile(model_xml(o, dt));
   std::vector<Eigen::Vector3d> out;
   fly(m.get(), p0, v0, dt, dt * (steps - 1) + 1e-9, [&](double, const Eigen::Vector3d& p) {
     out.push_back(p);
-    return true;
+    return p.z() >= stop_below;
   });
   return out;
 }

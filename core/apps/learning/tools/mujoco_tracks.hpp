@@ -38,8 +38,9 @@ struct MujocoTrackOptions {
 /// The tracks (ids "T01".."Tnn"), times from 0 at release.
 std::vector<Track> simulate_tracks_mujoco(const MujocoTrackOptions& options);
 
-/// One noise-free flight in MuJoCo from p0, v0 sampled at `dt` for `steps` samples (for tests).
+/// One noise-free flight in MuJoCo from p0, v0 sampled at `dt` for `steps` samples, ending early
+/// after the first sample below `stop_below` (m).
 std::vector<Eigen::Vector3d> mujoco_flight(const MujocoTrackOptions& options, const Eigen::Vector3d& p0,
-                                           const Eigen::Vector3d& v0, double dt, int steps);
+                                           const Eigen::Vector3d& v0, double dt, int steps, double stop_below = -1e9);
 
 }  // namespace throwkit::learning
