@@ -220,7 +220,8 @@ double gate_and_refit(std::vector<Sub>& subs, const Physics& phys, const FlightF
   for (int round = 0; round < 3; ++round) {
     std::vector<double> comps;
     const auto norms = residual_norms(subs, phys, sol, comps);
-    sigma = 1.4826 * median(comps);
+    // 1 micrometre floor: noise-free data (median residual 0) must not reject every sample
+    sigma = std::max(1e-6, 1.4826 * median(comps));
     bool changed = false;
     for (size_t i = 0; i < subs.size(); ++i) {
       int kept = 0;
