@@ -218,6 +218,43 @@ def negative_checks(plan):
             fail("the plan schema accepts a broken plan (%s)" % what)
 
 
+def learned_negative_checks(results):
+    """The learned-model schemas must reject broken outputs too, and --network must add its block."""
+    net = results.get("fit_launch_network")
+    if net is not None:
+        if not all("network" in m for m in net["models"]):
+            fail("fit-launch --network: a model without its network block")
+        b = copy.deepcopy(net); b["models"][0]["network"]["better"] = "both"
+        if not errors("fit_launch", b):
+            fail("the fit_launch schema accepts network.better = 'both'")
+        b = copy.deepcopy(net); del b["models"][0]["network"]["rmse"]
+        if not errors("fit_launch", b):
+            fail("the fit_launch schema accepts a network without rmse")
+    plain = results.get("fit_launch")
+    if plain is not None and any("network" in m for m in plain["models"]):
+        fail("fit-launch without --network prints a network block")
+    ff = results.get("fit_flight")
+    if ff is not None:
+        for key in ("drag_coefficient", "schema_version"):
+            b = copy.deepcopy(ff); del b[key]
+            if not errors("fit_flight", b):
+                fail("the fit_flight schema accepts an output without %s" % key)
+        b = copy.deepcopy(ff); b["drag_coefficient"] = -0.1
+        if not errors("fit_flight", b):
+            fail("the fit_flight schema accepts a negative drag coefficient")
+    fd = results.get("fit_delay")
+    if fd is not None:
+        if fd["form"] != "timestamps" or fd["throws"] != 5 or abs(fd["delay"]["median"] - 0.08) > 1e-9:
+            fail("fit-delay on five timestamps: form %s, %s throws, median %s (expected timestamps, 5, 0.08)"
+                 % (fd["form"], fd["throws"], fd["delay"]["median"]))
+        b = copy.deepcopy(fd); b["form"] = "video"
+        if not errors("fit_delay", b):
+            fail("the fit_delay schema accepts form 'video'")
+        b = copy.deepcopy(fd); del b["window"]["nominal"]
+        if not errors("fit_delay", b):
+            fail("the fit_delay schema accepts a window without nominal")
+
+
 def main():
     t0 = time.time()
     enums_match_status_cpp()
@@ -235,6 +272,9 @@ def main():
     jobs.append(("plan_far", plan_case, ("plan_far", "panda_ball.yaml", ["--target", "4,0,-0.2"], (2,), False)))
     wtraj = os.path.join(WORK, "table1")
     wpert = os.path.join(WORK, "perturbations")
+    delay_csv = os.path.join(WORK, "fit_delay_timestamps.csv")
+    with open(delay_csv, "w") as f:  # gripper timestamps of five throws (the fit-delay input form without a simulator)
+        f.write("throw,t_command,t_open\nA,1.0,1.05\nB,2.0,2.10\nC,3.0,3.08\nD,4.0,4.12\nE,5.0,5.07\n")
     q0 = "0,-0.3,0,-2.0,0,1.8,0.8"
     q1 = "0.5,-0.1,0.2,-1.6,0.1,1.6,0.6"
     other = [
@@ -249,6 +289,12 @@ def main():
                                                 "json", "--no-progress"]),
         ("fit_launch", "fit_launch", ["fit-launch", "--log", os.path.join(SRC, "data/pneumatic/synthetic_throw_log.csv"),
                                       "--json"]),
+        ("fit_launch_network", "fit_launch", ["fit-launch", "--log",
+                                              os.path.join(SRC, "data/pneumatic/synthetic_throw_log.csv"), "--network", "--json"]),
+        ("fit_flight", "fit_flight", ["fit-flight", "--tracks", os.path.join(SRC, "data/learning/ball_tracks_synthetic.csv"),
+                                      "--object", os.path.join(SRC, "objects/ball.yaml"), "--json"]),
+        ("fit_delay", "fit_delay", ["fit-delay", "--landings", delay_csv, "--object", os.path.join(SRC, "objects/ball.yaml"),
+                                    "--json"]),
         ("bench_plan", "bench_plan", ["bench", "plan", "--config", cfg("panda_ball.yaml"), "--targets", "3",
                                       "--replan-steps", "3", "--json"]),
     ]
@@ -280,6 +326,7 @@ def main():
         fail("no feasible panda_ball plan for the negative checks")
     else:
         negative_checks(ok)
+    learned_negative_checks(results)
     kairos = results.get("plan_kairos_panda_ball")
     if kairos is not None and kairos["joint_names"][-2:] != ["base_x", "base_y"]:
         fail("kairos plan: joint_names %s" % kairos["joint_names"])
