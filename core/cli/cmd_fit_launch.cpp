@@ -54,7 +54,10 @@ nlohmann::json network_json(const std::vector<ThrowLogRow>& rows, const FitOptio
   no.folds = o.folds;
   const auto net = learning::LaunchNetwork::fit(s, no, o.log);
   const auto& r = net.report();
-  if (!o.save_network.empty()) net.save(o.save_network + "/launch_network_" + fo.object + ".yml");
+  if (!o.save_network.empty()) {
+    net.save(o.save_network + "/launch_network_" + fo.object + ".yml");
+    net.save_weights(o.save_network + "/launch_network_" + fo.object + ".weights.yaml", fo.object, o.target);
+  }
   return {{"hidden", r.hidden},
           {"folds", o.folds},
           {"cv_rmse", r.cv_rmse},
@@ -172,7 +175,7 @@ const CommandRegistration reg(60, [](CLI::App& app) {
   f->add_flag("--network", fo->network,
               "Also train the neural-network model (OpenCV ANN_MLP) on the same split; report both and the better");
   f->add_option("--folds", fo->folds, "k of the network's k-fold cross-validation (default 5)")->check(CLI::Range(2, 20));
-  f->add_option("--save-network", fo->save_network, "Folder to save each object's network to (launch_network_<object>.yml)")
+  f->add_option("--save-network", fo->save_network, "Folder to save each object's network to (launch_network_<object>.yml, OpenCV) and its plain weights (launch_network_<object>.weights.yaml, for effector/pneumatic launch_model: network)")
       ->check(CLI::ExistingDirectory);
   f->add_flag("--json", fo->json, "Print JSON");
   f->callback([fo] { run_fit(*fo); });

@@ -4,7 +4,7 @@
 //
 // A thin adaptor over throwkit_pneumatic (include/throwkit_pneumatic/): parameters as
 // PneumaticLauncher reads them (launcher.hpp: tool, launch_model, log, log_object, degree, split,
-// seed, planning).
+// seed, network, planning).
 //
 // Capabilities: static_release and delay_window (the valve's delay), no moving release.
 // release_command(t, candidate): PneumaticLauncher::push_command at the tool's nominal valve time

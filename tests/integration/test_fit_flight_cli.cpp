@@ -3,12 +3,14 @@
 // printed C_d, and bad input ends with exit code 1 and a message naming line and column.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_util.hpp"
 #include "throwkit/object_model.hpp"
+#include "throwkit_pneumatic/network_launch_model.hpp"
 
 namespace {
 const std::string kCli = THROWKIT_CLI;
@@ -70,4 +72,72 @@ TEST(FitDelayCli, TimestampsJsonAndOut) {
   EXPECT_NEAR(o.release_delay_max, 0.10, 1e-9);
   std::filesystem::remove(out);
   std::filesystem::remove(csv);
+}
+
+// effector/pneumatic with `launch_model: network` (the weights fit-launch --save-network exports,
+// data/learning/launch_networks/): a config selecting it plans the pollen filter, and the planned
+// pressure gives the planned exit speed through the network (evaluated here from the weights
+// file, the tool height being the cup's above the target plane); a network of another object or
+// a missing file is an error naming the key and file.
+namespace {
+std::string network_config(const std::string& base, const std::string& network_line, const std::string& name) {
+  std::string text = throwkit::test::slurp(kSrc + "/configs/" + base);
+  const auto k = text.find("launch_model: physics");
+  if (k == std::string::npos) return "";
+  text.replace(k, text.find('\n', k) - k, "launch_model: network\n      " + network_line);
+  for (size_t p = 0; (p = text.find("../", p)) != std::string::npos;) text.replace(p, 3, kSrc + "/");
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+}  // namespace
+
+TEST(FitLaunchCli, ConfigSelectsTheLaunchNetwork) {
+  const std::string weights = kSrc + "/data/learning/launch_networks/launch_network_pollen_filter.weights.yaml";
+  const std::string cfg = network_config("panda_pneumatic_pollen.yaml", "network: " + weights, "throwkit_net_pollen.yaml");
+  ASSERT_FALSE(cfg.empty()) << "configs/panda_pneumatic_pollen.yaml has no 'launch_model: physics' line";
+  const std::string out = (std::filesystem::temp_directory_path() / "throwkit_net_pollen_plan.json").string();
+  int code = 0;
+  std::string text = throwkit::test::run(kCli + " plan --config " + cfg + " --json --out " + out, code);
+  ASSERT_EQ(code, 0) << text;
+  const auto j = nlohmann::json::parse(throwkit::test::slurp(out));
+  ASSERT_TRUE(j.at("feasible").get<bool>()) << j.at("reason");
+  const auto& pn = j.at("pneumatic");
+  const auto& v = j.at("release").at("velocity");
+  const double vx = v[0], vy = v[1], vz = v[2];
+  const double speed = std::sqrt(vx * vx + vy * vy + vz * vz);
+  const double pitch_deg = std::atan2(vz, std::hypot(vx, vy)) * 180 / M_PI;
+  const double height = double(pn.at("tool_pose")[2]) - double(j.at("target")[2]);
+  const throwkit::NetworkLaunchModel net = throwkit::NetworkLaunchModel::load(weights);
+  // the JSON rounds the pressure to 1e-4 bar (the network's slope is about 1 m/s per bar)
+  EXPECT_NEAR(net.predict(pn.at("pressure_bar"), pn.at("valve_ms"), height, pitch_deg), speed, 1e-3);
+  // the physics model plans another pressure for the same config
+  text = throwkit::test::run(kCli + " plan --config " + kSrc + "/configs/panda_pneumatic_pollen.yaml --json --out " + out, code);
+  ASSERT_EQ(code, 0) << text;
+  EXPECT_GT(std::abs(double(nlohmann::json::parse(throwkit::test::slurp(out)).at("pneumatic").at("pressure_bar")) -
+                     double(pn.at("pressure_bar"))),
+            0.05);
+  std::filesystem::remove(out);
+  std::filesystem::remove(cfg);
+
+  // the pollen network in the dishwasher filter's config
+  const std::string wrong = network_config("panda_pneumatic_dishwasher.yaml", "network: " + weights, "throwkit_net_dish.yaml");
+  text = throwkit::test::run(kCli + " plan --config " + wrong + " --json", code);
+  EXPECT_EQ(code, 1) << text;
+  EXPECT_NE(text.find("trained for 'pollen_filter'"), std::string::npos) << text;
+  EXPECT_NE(text.find("launch_network_dishwasher_filter.weights.yaml"), std::string::npos) << text;
+  std::filesystem::remove(wrong);
+  // a missing file; and no network key at all
+  const std::string missing = network_config("panda_pneumatic_pollen.yaml", "network: " + kSrc + "/no_such.weights.yaml",
+                                             "throwkit_net_missing.yaml");
+  text = throwkit::test::run(kCli + " plan --config " + missing + " --json", code);
+  EXPECT_EQ(code, 1) << text;
+  EXPECT_NE(text.find("params.network: file not found"), std::string::npos) << text;
+  EXPECT_NE(text.find("no_such.weights.yaml"), std::string::npos) << text;
+  std::filesystem::remove(missing);
+  const std::string nokey = network_config("panda_pneumatic_pollen.yaml", "", "throwkit_net_nokey.yaml");
+  text = throwkit::test::run(kCli + " plan --config " + nokey + " --json", code);
+  EXPECT_EQ(code, 1) << text;
+  EXPECT_NE(text.find("launch_model: network needs the weights file"), std::string::npos) << text;
+  std::filesystem::remove(nokey);
 }

@@ -11,6 +11,7 @@
 #include "throwkit/object_model.hpp"
 #include "throwkit/robot_model.hpp"
 #include "throwkit/yaml_reader.hpp"
+#include "throwkit_pneumatic/network_launch_model.hpp"
 
 namespace throwkit {
 
@@ -25,10 +26,24 @@ std::string num(double v, int prec = 3) {
 std::shared_ptr<const LaunchModel> read_launch_model(const YamlReader& params, const PneumaticTool& tool,
                                                      const ObjectModel& object) {
   const std::string kind = params.get_string("launch_model", "physics");
-  if (kind == "physics") {
+  if (kind != "learned") {
     for (const char* k : {"log", "log_object", "degree", "split", "seed"})
       if (params.has(k)) params.fail(k, "is only read with launch_model: learned");
-    return std::make_shared<PhysicsLaunchModel>(tool);
+  }
+  if (kind != "network" && params.has("network")) params.fail("network", "is only read with launch_model: network");
+  if (kind == "physics") return std::make_shared<PhysicsLaunchModel>(tool);
+  if (kind == "network") {
+    if (!params.has("network"))
+      params.fail("network", "launch_model: network needs the weights file (network: "
+                             "../data/learning/launch_networks/launch_network_<object>.weights.yaml)");
+    const std::string path = params.get_path("network");
+    auto m = std::make_shared<NetworkLaunchModel>(NetworkLaunchModel::load(path));
+    if (m->target() != "exit_speed")
+      params.fail("network", path + " predicts '" + m->target() + "'; planning needs a network of the exit speed");
+    if (m->object() != object.name)
+      params.fail("network", path + " was trained for '" + m->object() + "', the config's object is '" + object.name +
+                                 "'; use launch_network_" + object.name + ".weights.yaml");
+    return m;
   }
   if (kind == "learned") {
     if (!params.has("log")) params.fail("log", "launch_model: learned needs a throw log CSV (log: FILE)");
@@ -42,7 +57,7 @@ std::shared_ptr<const LaunchModel> read_launch_model(const YamlReader& params, c
     fo.seed = static_cast<unsigned>(params.get_int("seed", 1, 0, 1 << 30));
     return std::make_shared<LearnedLaunchModel>(LearnedLaunchModel::fit(read_throw_log(log), fo, log));
   }
-  params.fail("launch_model", "'" + kind + "' is not a launch model; expected physics or learned");
+  params.fail("launch_model", "'" + kind + "' is not a launch model; expected physics, learned or network");
   return nullptr;
 }
 }  // namespace

@@ -7,9 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <numeric>
 #include <random>
+#include <sstream>
 
 #include "text_io.hpp"
 #include "throwkit/error.hpp"
@@ -196,6 +198,65 @@ void LaunchNetwork::save(const std::string& path) const {
   } catch (const cv::Exception& e) {
     std::remove(tmp.c_str());
     throw Error("cannot write " + path + ": " + e.what());
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw Error("cannot write " + path + " (renaming " + tmp + " failed)");
+  }
+}
+
+namespace {
+void put_row(std::ostream& os, const std::vector<double>& v) {
+  os << "[";
+  for (size_t k = 0; k < v.size(); ++k) os << (k ? ", " : "") << v[k];
+  os << "]";
+}
+std::vector<double> flat(const cv::Mat& m) {
+  cv::Mat d;
+  m.convertTo(d, CV_64F);
+  std::vector<double> v;
+  for (int r = 0; r < d.rows; ++r)
+    for (int c = 0; c < d.cols; ++c) v.push_back(d.at<double>(r, c));
+  return v;
+}
+}  // namespace
+
+void LaunchNetwork::save_weights(const std::string& path, const std::string& object, const std::string& target) const {
+  const cv::ml::ANN_MLP& net = *impl_->net;
+  // The activation and its parameters have no getters: read them from the model's own serialisation.
+  cv::FileStorage w(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+  net.write(w);
+  cv::FileStorage r(w.releaseAndGetString(), cv::FileStorage::READ | cv::FileStorage::MEMORY);
+  if (std::string(r["activation_function"]) != "SIGMOID_SYM") throw Error(path + ": only SIGMOID_SYM networks are exported");
+  const double alpha = double(r["f_param1"]), beta = double(r["f_param2"]);
+  if (!(alpha > 0) || !(beta > 0)) throw Error(path + ": cannot read the network's activation parameters");
+  const cv::Mat sizes = net.getLayerSizes();
+  const int L = int(sizes.total());
+  std::ostringstream os;
+  os.precision(17);
+  os << "# throwkit launch network, plain weights (throwkit_pneumatic/network_launch_model.hpp).\n"
+        "# Exported from the OpenCV ANN_MLP by throwkit fit-launch --network --save-network; the plugin\n"
+        "# effector/pneumatic evaluates it with launch_model: network, network: THIS_FILE.\n"
+     << "throwkit_launch_network: 1\nobject: " << object << "\ntarget: " << target
+     << "\ninputs: [pressure_bar, valve_ms, tool_height, tool_pitch_deg]\n"
+     << "activation: {function: sigmoid_sym, alpha: " << alpha << ", beta: " << beta << "}\ninput_scale: ";
+  put_row(os, flat(net.getWeights(0)));
+  os << "\noutput_scale: ";
+  put_row(os, flat(net.getWeights(L)));
+  os << "\npressure_range_bar: [" << report_.pressure_min << ", " << report_.pressure_max << "]\nlayers:\n";
+  for (int l = 1; l < L; ++l) {
+    os << "  - {inputs: " << sizes.at<int>(l - 1) << ", outputs: " << sizes.at<int>(l) << ", weights: ";
+    put_row(os, flat(net.getWeights(l)));
+    os << "}\n";
+  }
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << os.str();
+    if (!f.flush()) {
+      std::remove(tmp.c_str());
+      throw Error("cannot write " + path);
+    }
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());

@@ -5,7 +5,9 @@
 //
 // Parameters (all optional):
 //   tool: ../tools/unipi_pneumatic_tool.yaml   # tool YAML (tool.hpp); default: built-in defaults
-//   launch_model: physics      # physics | learned
+//   launch_model: physics      # physics | learned | network
+//   # network only: the weights exported by fit-launch --network --save-network (network_launch_model.hpp)
+//   network: ../data/learning/launch_networks/launch_network_pollen_filter.weights.yaml
 //   # learned only:
 //   log: ../data/pneumatic/synthetic_throw_log.csv   # throw log CSV (read_throw_log)
 //   log_object: pollen_filter  # rows used (default: the context object's name)

@@ -60,6 +60,10 @@ class LaunchNetwork {
   const LaunchNetworkReport& report() const { return report_; }
   /// Saves the network and its standardisation to an OpenCV YAML file (atomically).
   void save(const std::string& path) const;
+  /// Exports the weights in the plain format the pneumatic plugin evaluates without OpenCV
+  /// (throwkit_pneumatic/network_launch_model.hpp), atomically; `object` and `target`
+  /// ("exit_speed" or "distance") are recorded in it.
+  void save_weights(const std::string& path, const std::string& object, const std::string& target) const;
   ~LaunchNetwork();
   LaunchNetwork(LaunchNetwork&&) noexcept;
   LaunchNetwork& operator=(LaunchNetwork&&) noexcept;
