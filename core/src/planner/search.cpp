@@ -219,7 +219,7 @@ class Search {
       *overshoot = viol && viol->quantity == Quantity::cartesian_speed && viol->time < t_rel ? viol->value / viol->limit : 0.0;
     if (viol) {
       in.tally.add(Stage::verification, viol->quantity, motion_.part_at(viol->time, t_rel), "verifier", viol->dof,
-                   viol->time, [&] { return viol->message(); });
+                   viol->time, [&] { return viol->message(in.setup.robot); });
       return false;
     }
     tt = Clock::now();

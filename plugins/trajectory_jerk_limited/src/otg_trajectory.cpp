@@ -51,7 +51,7 @@ bool otg_inputs(const TrajectoryRequest& request, const KinematicLimits& limits,
         res.status = TrajectoryStatus::no_profile;
         res.failing_dof = i;
         res.quantity = v_out ? Quantity::velocity : Quantity::acceleration;
-        res.reason = std::string(w) + " state of DoF " + std::to_string(i) + " (v = " + num(x.v) +
+        res.reason = std::string(w) + " state of joint " + std::to_string(i + 1) + " (v = " + num(x.v) +
                      ", a = " + num(x.a) + ") is outside the scaled limits (v " + num(l[i].v) +
                      ", a " + num(l[i].a) + ")";
         return false;
@@ -72,7 +72,7 @@ void otg_failure(const Otg::Output& o, const State* s, const State* g, Trajector
                  " (the start or target state cannot be kept within the velocity limit: v " +
                  num(s[i].v) + ", a " + num(s[i].a) + " -> v " + num(g[i].v) + ", a " + num(g[i].a) + ")";
   else
-    res.reason = "DoF " + std::to_string(i) + " cannot be synchronised with the others";
+    res.reason = "joint " + std::to_string(i + 1) + " cannot be synchronised with the others";
 }
 
 /// Each DoF's time-optimal braking from its target state g[i], padded at rest to the slowest.
