@@ -5,6 +5,7 @@ set(THROWKIT_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
 
 add_subdirectory(plugins)
 add_subdirectory(conformance)
+add_subdirectory(fuzz)
 # tests/reference (the reference implementations) is added by the top-level CMakeLists: the
 # benchmarks link it too.
 
@@ -26,11 +27,15 @@ foreach(src ${THROWKIT_UNIT_TESTS})
     THROWKIT_TEST_PLUGIN_DIR="${THROWKIT_TEST_PLUGIN_DIR}")
   add_dependencies(${name} throwkit ${THROWKIT_ALL_PLUGINS} throwkit_test_plugins)
   set(TEST_TARGET ${name})
+  set(TEST_LABELS "")  # a test_<name>.cmake may set ctest labels
   if(EXISTS ${dir}/${name}.cmake)
     include(${dir}/${name}.cmake)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
-    PROPERTIES ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
+  set(_tk_props ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
+  if(TEST_LABELS)
+    list(APPEND _tk_props LABELS ${TEST_LABELS})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES ${_tk_props})
 endforeach()
 
 # The out-of-tree plugin: install throwkit to a temporary prefix, build examples/flight_plugin on

@@ -5,12 +5,15 @@
 
 #include "throwkit/cache.hpp"
 #include "throwkit/install_paths.hpp"
+#include "throwkit/planner.hpp"
 #include "throwkit/yaml_reader.hpp"
 
 namespace throwkit {
 namespace fs = std::filesystem;
 
 namespace {
+// Largest extent and centre offset of a mounting-surface box (m).
+constexpr double kMaxMountingExtent = 100.0;
 PluginSpec read_spec(const YamlReader& plugins, const std::string& key, const YAML::Node& n,
                      const std::string& where_key) {
   PluginSpec s;
@@ -93,6 +96,12 @@ Config load_config(const std::string& file) {
       c.env.mounting.box_center = Eigen::Vector3d(ctr[0], ctr[1], ctr[2]);
       c.env.mounting.box_size = Eigen::Vector3d(sz[0], sz[1], sz[2]);
       if (!(c.env.mounting.box_size.minCoeff() > 0)) m.fail("size", "box extents must be positive");
+      // a typo of 1e300 would make every collision check against it meaningless (issue 24)
+      if (c.env.mounting.box_size.maxCoeff() > kMaxMountingExtent)
+        m.fail("size", "box extents must be at most " + std::to_string(static_cast<int>(kMaxMountingExtent)) + " m");
+      if (c.env.mounting.box_center.cwiseAbs().maxCoeff() > kMaxMountingExtent)
+        m.fail("center", "the box centre must be within " + std::to_string(static_cast<int>(kMaxMountingExtent)) +
+                             " m of the arm base on each axis");
       c.env.mounting.height = ctr[2] + 0.5 * sz[2];
     }
     m.finish();
@@ -101,12 +110,19 @@ Config load_config(const std::string& file) {
     auto b = root.child("target_box");
     auto sz = b.get_doubles("size", {0.33, 0.23}, 2);
     if (!(sz[0] > 0 && sz[1] > 0)) b.fail("size", "box opening size must be positive, e.g. [0.33, 0.23]");
+    // the planner refuses such a query (checked_query); the config says so at load (issue 24)
+    if (sz[0] > kMaxBoxOpening || sz[1] > kMaxBoxOpening)
+      b.fail("size", "each side of the box opening must be at most " + std::to_string(static_cast<int>(kMaxBoxOpening)) +
+                         " m, e.g. [0.33, 0.23]");
     c.env.box.size = Eigen::Vector2d(sz[0], sz[1]);
     c.env.box_depth = b.get_double_in("depth", 0.15, 0.0, 5.0);
     c.env.box.yaw = b.get_double_in("yaw_deg", 0.0, -360.0, 360.0) * M_PI / 180.0;
     if (b.has("default_target")) {
       auto t = b.get_doubles("default_target", 3);
       c.default_target = Eigen::Vector3d(t[0], t[1], t[2]);
+      if (std::abs(t[2]) > kMaxTargetDistance || c.default_target->head<2>().norm() > kMaxTargetDistance)
+        b.fail("default_target", "the target must be within " + std::to_string(static_cast<int>(kMaxTargetDistance)) +
+                                     " m of the arm base");
       c.env.box.center = *c.default_target;
     }
     b.finish();

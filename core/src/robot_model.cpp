@@ -15,6 +15,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -53,6 +54,10 @@ std::string fmt(double v) {
 constexpr double kMaxUrdfLength = 1000.0;
 // Largest link mass (kg) a URDF may give.
 constexpr double kMaxUrdfMass = 1e6;
+// Deepest XML element nesting accepted in a URDF (see xml_depth).
+constexpr int kMaxUrdfXmlDepth = 100;
+// Largest gravity component of a limits YAML (m/s^2): Earth's is 9.81; 1e300 would overflow RNEA.
+constexpr double kMaxGravity = 100.0;
 
 // A URDF <origin> checked: finite position within kMaxUrdfLength, finite rotation. `what` names
 // the file and element.
@@ -118,11 +123,57 @@ std::string default_limits_file(const std::string& urdf_file) {
   return (p.parent_path() / (p.stem().string() + ".limits.yaml")).string();
 }
 
+/// Deepest element nesting of an XML text (a scan of its tags: comments, CDATA, processing
+/// instructions, declarations and quoted attribute values are skipped). urdfdom's XML parser
+/// recurses once per level, so a few hundred thousand nested elements overflow the stack
+/// (segfault); a URDF needs about four levels. Stops counting past `limit`.
+int xml_depth(const std::string& x, int limit) {
+  int depth = 0, deepest = 0;
+  std::size_t i = 0;
+  auto skip_past = [&](const char* end) {
+    const std::size_t e = x.find(end, i);
+    i = e == std::string::npos ? x.size() : e + std::strlen(end);
+  };
+  while ((i = x.find('<', i)) != std::string::npos) {
+    if (x.compare(i, 4, "<!--") == 0) skip_past("-->");
+    else if (x.compare(i, 9, "<![CDATA[") == 0) skip_past("]]>");
+    else if (x.compare(i, 2, "<?") == 0) skip_past("?>");
+    else if (x.compare(i, 2, "<!") == 0) skip_past(">");
+    else {
+      const bool closing = x.compare(i, 2, "</") == 0;
+      char quote = 0;
+      std::size_t j = i + 1;
+      for (; j < x.size(); ++j) {  // the end of the tag, '>' inside quotes not counted
+        if (quote) {
+          if (x[j] == quote) quote = 0;
+        } else if (x[j] == '"' || x[j] == '\'') {
+          quote = x[j];
+        } else if (x[j] == '>') {
+          break;
+        }
+      }
+      const bool self_closing = j < x.size() && j > i + 1 && x[j - 1] == '/';
+      if (closing) depth = std::max(0, depth - 1);
+      else if (!self_closing) deepest = std::max(deepest, ++depth);
+      if (deepest > limit) return deepest;
+      i = j;
+    }
+  }
+  return deepest;
+}
+
 /// Reads and parses a URDF file; throws naming the file when it is missing or malformed.
 urdf::ModelInterfaceSharedPtr read_urdf(const std::string& urdf_file) {
-  if (!fs::exists(urdf_file))
-    throw Error(urdf_file + ": URDF file not found (give the path to a .urdf file)");
+  std::error_code ec;  // fs::exists throws on a name too long for the file system
+  if (!fs::exists(urdf_file, ec))
+    throw Error(quote_for_message(urdf_file) +
+                (ec && ec != std::errc::no_such_file_or_directory
+                     ? ": cannot use the path (" + ec.message() + ")"
+                     : std::string(": URDF file not found (give the path to a .urdf file)")));
   const std::string xml = read_input_file(urdf_file, kMaxUrdfBytes, "URDF");
+  if (xml_depth(xml, kMaxUrdfXmlDepth) > kMaxUrdfXmlDepth)
+    throw Error(urdf_file + ": malformed URDF: XML elements nested more than " + std::to_string(kMaxUrdfXmlDepth) +
+                " levels deep (a URDF needs about four: <robot><link><inertial><origin/>)");
   urdf::ModelInterfaceSharedPtr urdf;
   try {
     urdf = urdf::parseURDF(xml);
@@ -407,6 +458,9 @@ void read_cartesian_and_gravity(const YamlReader& y, RobotModel& model) {
   }
   std::vector<double> g = y.get_doubles("gravity", {0.0, 0.0, -9.81}, 3);
   model.gravity = Eigen::Vector3d(g[0], g[1], g[2]);
+  if (!model.gravity.allFinite() || model.gravity.cwiseAbs().maxCoeff() > kMaxGravity)
+    y.fail("gravity", "each component must be finite and within +-" + fmt(kMaxGravity) +
+                          " m/s^2 (Earth: [0, 0, -9.81])");
 }
 
 /// The optional `mobile_base` section (planar base: two more DoFs after the arm joints).

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <yaml-cpp/depthguard.h>
 
 #include "throwkit/input_file.hpp"
 
@@ -31,11 +32,20 @@ YamlReader::YamlReader(YAML::Node node, std::string file, std::string path)
 }
 
 YamlReader YamlReader::load_file(const std::string& file) {
-  if (!fs::exists(file)) throw Error(file + ": file not found");
+  std::error_code ec;
+  if (!fs::exists(file, ec))
+    throw Error(quote_for_message(file) + (ec && ec != std::errc::no_such_file_or_directory
+                                               ? ": cannot use the path (" + ec.message() + ")"
+                                               : std::string(": file not found")));
   const std::string text = read_input_file(file, kMaxYamlBytes, "YAML");
   YAML::Node n;
   try {
     n = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's message for it is "bad file", which misleads
+    throw Error(file + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ", column " +
+                std::to_string(e.mark.column + 1) + ": nested too deeply (yaml-cpp stops at " + std::to_string(e.depth()) +
+                " parser levels; brackets or indentation); a throwkit YAML needs a few levels");
   } catch (const YAML::Exception& e) {
     throw Error(file + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ", column " +
                 std::to_string(e.mark.column + 1) + ": " + quote_for_message(e.msg));
@@ -191,8 +201,11 @@ std::string YamlReader::get_path(const std::string& key) const {
   fs::path base = fs::path(file_).parent_path();
   fs::path full = fs::path(p).is_absolute() ? fs::path(p) : base / p;
   full = full.lexically_normal();
-  if (!fs::exists(full))
-    fail(key, "file not found: " + quote_for_message(full.string()) + " (paths are relative to the YAML file's folder)");
+  std::error_code ec;  // fs::exists throws on a name too long for the file system
+  if (!fs::exists(full, ec))
+    fail(key, (ec && ec != std::errc::no_such_file_or_directory ? "cannot use the path (" + ec.message() + "): "
+                                                                 : std::string("file not found: ")) +
+                  quote_for_message(full.string()) + " (paths are relative to the YAML file's folder)");
   return full.string();
 }
 
