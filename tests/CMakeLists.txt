@@ -77,3 +77,15 @@ foreach(mode deb move)
   set_tests_properties(${name} PROPERTIES TIMEOUT 1800 LABELS package
     ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
 endforeach()
+
+# The reliability table of docs/reliability.md (tools/reliability_table.py) in its quick mode:
+# bad configs, URDFs, objects, special files, CLI arguments, plugins and cache files against the
+# CLI; fails on any crash, hang or wrong success.
+if(THROWKIT_SYSTEM_PYTHON3)
+  add_test(NAME reliability_table
+    COMMAND ${THROWKIT_SYSTEM_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/reliability_table.py --quick
+            --cli $<TARGET_FILE:throwkit> --src ${PROJECT_SOURCE_DIR} --cache-seed ${THROWKIT_TEST_CACHE}
+            --work ${CMAKE_BINARY_DIR}/reliability_table)
+  set_tests_properties(reliability_table PROPERTIES TIMEOUT 600 LABELS reliability
+    ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
+endif()

@@ -56,6 +56,8 @@ constexpr double kMaxUrdfLength = 1000.0;
 constexpr double kMaxUrdfMass = 1e6;
 // Deepest XML element nesting accepted in a URDF (see xml_depth).
 constexpr int kMaxUrdfXmlDepth = 100;
+// Most links a URDF may have (the link tree is walked recursively).
+constexpr std::size_t kMaxUrdfLinks = 1000;
 // Largest gravity component of a limits YAML (m/s^2): Earth's is 9.81; 1e300 would overflow RNEA.
 constexpr double kMaxGravity = 100.0;
 
@@ -184,6 +186,10 @@ urdf::ModelInterfaceSharedPtr read_urdf(const std::string& urdf_file) {
     throw Error(urdf_file +
                 ": malformed URDF (urdfdom could not parse it; its messages above give the "
                 "element; the file must be well-formed XML with one <robot> tree)");
+  // the link tree is walked recursively: a chain of 100 000 links would overflow the stack
+  if (urdf->links_.size() > kMaxUrdfLinks)
+    throw Error(urdf_file + ": " + std::to_string(urdf->links_.size()) + " links; throwkit reads at most " +
+                std::to_string(kMaxUrdfLinks) + " (an arm with its tool and base has a few dozen)");
   return urdf;
 }
 
@@ -523,9 +529,22 @@ RobotModel load_robot_model(const std::string& urdf_file, const std::string& lim
                 "' is not a link of this URDF (set tool_link in " + limits_file +
                 " or --tool to an existing link)");
 
-  // Joints on the path root -> tool.
+  // Joints on the path root -> tool. urdfdom takes a joint's first <parent>, so a joint with
+  // two of them can close a cycle above the tool that never reaches the root: the walk is bounded
+  // by the number of links and must end at the root (issue 24: a fuzzed URDF looped forever here).
   std::set<std::string> chain;
-  for (auto l = tool; l && l->parent_joint; l = l->getParent()) chain.insert(l->parent_joint->name);
+  std::size_t steps = 0;
+  auto l = tool;
+  for (; l && l->parent_joint; l = l->getParent()) {
+    if (++steps > urdf->links_.size())
+      throw Error(urdf_file + ": the joints above the tool link '" + model.tool_link + "' form a cycle (through link '" +
+                  l->name + "', joint '" + l->parent_joint->name +
+                  "'): every joint needs one <parent> and the links one tree from the root '" + model.base_link + "'");
+    chain.insert(l->parent_joint->name);
+  }
+  if (!l || l->name != model.base_link)
+    throw Error(urdf_file + ": the tool link '" + model.tool_link + "' is not connected to the root '" + model.base_link +
+                "' (the chain above it ends at '" + (l ? l->name : std::string("?")) + "')");
   ChainWalk walk(urdf_file, *urdf, std::move(chain), model);
   walk.visit(urdf->getRoot(), LinkInfo{});
 

@@ -242,7 +242,11 @@ void YamlReader::finish() const {
   if (!node_ || !node_.IsMap()) return;
   std::vector<std::string> known(read_.begin(), read_.end());
   for (const auto& kv : node_) {
-    const std::string k = kv.first.as<std::string>();
+    if (!kv.first.IsScalar())  // "? [a, b]: 1" or "? {a: 1}": as<std::string>() would throw yaml-cpp's exception
+      throw Error(file_ + ": " + (path_.empty() ? std::string("document") : path_) + ": a key at line " +
+                  std::to_string(kv.first.Mark().line + 1) + " is a " + (kv.first.IsMap() ? "mapping" : "list") +
+                  ", not a name (remove the '?' or the brackets around the key)");
+    const std::string k = kv.first.Scalar();
     if (!read_.count(k)) {
       std::string list;
       for (auto& s : known) list += (list.empty() ? "" : ", ") + s;

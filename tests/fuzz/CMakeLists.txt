@@ -1,7 +1,7 @@
 # The fuzz suite of issue 24 (tests/fuzz/README.md): seeded-mutation targets for the readers
 # (test_fuzz) and the server's request parser (fuzz_service.cpp). Label `fuzz`; CI runs each target
 # for THROWKIT_FUZZ_SECONDS (default 3 s).
-add_executable(test_fuzz test_fuzz.cpp fuzz_targets.cpp fuzz_driver.cpp fuzz_service.cpp)
+add_executable(test_fuzz test_fuzz.cpp fuzz_targets.cpp fuzz_driver.cpp fuzz_service.cpp test_fuzz_regressions.cpp)
 target_link_libraries(test_fuzz PRIVATE throwkit_core throwkit_hedgehog GTest::gtest Threads::Threads)
 target_compile_options(test_fuzz PRIVATE ${THROWKIT_WARNINGS})
 target_compile_definitions(test_fuzz PRIVATE

@@ -303,6 +303,16 @@ FuzzResult run_fuzz(const FuzzSpec& spec, const FuzzBudget& budget) {
     return outcome;
   };
 
+  if (const char* one = std::getenv("THROWKIT_FUZZ_INPUT"); one && *one) {
+    // reproduce one saved input (fuzz_failures/...): only it, no corpus, no mutations
+    std::ifstream in(one, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (!in) throw std::runtime_error(std::string("fuzz: cannot read THROWKIT_FUZZ_INPUT=") + one);
+    run_one(ss.str(), "input " + fs::path(one).filename().string());
+    std::snprintf(g_current, sizeof g_current, "fuzz: no input running\n");
+    return res;
+  }
   for (const auto& [file, bytes] : corpus) res.corpus_outcomes.emplace_back(file, run_one(bytes, "corpus " + file));
   for (long i = 0; i < budget.iterations; ++i) {
     if (std::chrono::duration<double>(Clock::now() - t0).count() > budget.seconds) break;

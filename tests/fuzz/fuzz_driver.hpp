@@ -20,6 +20,7 @@
 //   THROWKIT_FUZZ_SEED        seed (default 20261222)
 //   THROWKIT_FUZZ_INPUT_SECONDS  per-input time bound (default 10; a finding above it)
 //   THROWKIT_FUZZ_RSS_MB      resident-size bound of the process (default 2048; abort above it)
+//   THROWKIT_FUZZ_INPUT       a saved input: run only it (with --gtest_filter=<its target's test>)
 #include <cstdint>
 #include <functional>
 #include <random>

@@ -6,6 +6,7 @@
 //   test_fuzz --write-cache-corpus DIR   regenerates the cache corpus (after a format change)
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 
@@ -19,6 +20,7 @@ namespace {
 void check(const FuzzSpec& spec) {
   const FuzzResult res = run_fuzz(spec, FuzzBudget::from_env());
   for (const auto& f : res.findings) ADD_FAILURE() << f;
+  if (std::getenv("THROWKIT_FUZZ_INPUT")) return;  // one input reproduced: no corpus, no counts
   for (const auto& [file, outcome] : res.corpus_outcomes) {
     if (file.rfind("good-", 0) == 0) {
       EXPECT_EQ(outcome, 'a') << "corpus/" << spec.name << "/" << file << " should be accepted";
