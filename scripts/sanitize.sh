@@ -13,7 +13,8 @@
 # default 0); SEED_CACHE (a test cache folder, e.g. build/test_cache, copied into the sanitizer
 # build's test cache first so that the hedgehog and BRTs are not rebuilt under the sanitizer: the
 # files are content-addressed and validated on load, so a copy is safe); FUZZ_SECONDS (the fuzz
-# budget per target under the sanitizer, default 3). Prints the wall time of the build and of the
+# budget per target under the sanitizer, default 3); TARGETS (build only these targets, e.g.
+# TARGETS=test_fuzz with -R '^(Fuzz|FuzzRegression|ServiceFuzz)\.'). Prints the wall time of the build and of the
 # tests. Exit status: ctest's (non-zero on any sanitizer report: halt_on_error / abort_on_error /
 # -fno-sanitize-recover).
 set -euo pipefail
@@ -42,6 +43,9 @@ if [[ -n "${SUBSET:-}" ]]; then
     regex=(-R '^(Fuzz|ServiceFuzz|InputFile|Config|YamlReader|RobotModel|RobotModelErrors|ObjectModel|Cache|Hasher|BrtCache|BrtCacheKey|BrtPollen|FlightDrag|Registry|RegistryCli|CliArgs|Service|PlanCli|PlanTargetsCli|ServeCli|HedgehogBuild|MountingSurface|PlannerQuery)\.|^conformance\.')
   fi
 fi
+
+# TARGETS="a b": build only these targets (and what they need), e.g. TARGETS=test_fuzz
+[[ -n "${TARGETS:-}" ]] && read -r -a targets <<< "$TARGETS"
 
 t0=$(date +%s)
 CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}" cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \

@@ -57,7 +57,8 @@ def classify(case, rc, out, err, hung):
         return "unclear"
     if case.expect in ("error", "infeasible") and not err.strip() and not out.strip():
         return "unclear"
-    if case.needle and case.needle not in text:
+    needles = case.needle if isinstance(case.needle, tuple) else (case.needle,)
+    if case.needle and not any(n in text for n in needles):
         return "unclear"
     return "expected"
 
@@ -108,8 +109,10 @@ def build_cases(src, work, cli, quick):
     # configs (the fuzz corpus's bad configs, paths made absolute)
     for f in corpus("config"):
         p = write("config_" + os.path.basename(f), open(f).read().replace("@SRC@", src))
+        # the message names the config, or the file of it that is bad
+        named = tuple([p] + re.findall(r"(?:urdf|limits|object): (/\S+)", open(p).read()))
         cases.append(Case("Bad configs (tests/fuzz/corpus/config/bad-*)", os.path.basename(f),
-                          ["plan", "--config", p], "error", needle=p))
+                          ["plan", "--config", p], "error", needle=named))
     # URDFs through a config
     for f in corpus("urdf"):
         p = config_with("urdf_" + os.path.basename(f) + ".yaml", "urdf: " + urdf, "urdf: " + f)

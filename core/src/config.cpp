@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "throwkit/cache.hpp"
+#include "throwkit/input_file.hpp"
 #include "throwkit/install_paths.hpp"
 #include "throwkit/planner.hpp"
 #include "throwkit/yaml_reader.hpp"
@@ -62,6 +63,10 @@ std::vector<std::string> read_plugin_paths(const YamlReader& root) {
 }  // namespace
 
 Config load_config(const std::string& file) {
+  // find_data_file looks for files only: a directory would read as "file not found"
+  std::error_code ec;
+  if (!file.empty() && fs::is_directory(file, ec))
+    throw Error(quote_for_message(file) + ": is a directory, not a config file (give the path of a config .yaml)");
   YamlReader root = YamlReader::load_file(find_data_file(file, true));
   Config c;
   c.file = root.file();

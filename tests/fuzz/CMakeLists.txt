@@ -1,4 +1,4 @@
-# The fuzz suite of issue 24 (tests/fuzz/README.md): seeded-mutation targets for the readers
+# The fuzz suite of issue 24 (docs/reliability.md, "Fuzz suite"): seeded-mutation targets for the readers
 # (test_fuzz) and the server's request parser (fuzz_service.cpp). Label `fuzz`; CI runs each target
 # for THROWKIT_FUZZ_SECONDS (default 3 s).
 add_executable(test_fuzz test_fuzz.cpp fuzz_targets.cpp fuzz_driver.cpp fuzz_service.cpp test_fuzz_regressions.cpp)

@@ -173,3 +173,11 @@ TEST(FuzzRegression, UrdfWithTooManyLinksIsRefused) {
   const std::string msg = error_of([&] { load_robot_model(p, kSrc + "/robots/panda/panda.limits.yaml"); });
   EXPECT_NE(msg.find("at most 1000"), std::string::npos) << msg;
 }
+
+// Found by tools/reliability_table.py: a directory given as the config said "file not found".
+TEST(FuzzRegression, DirectoryAsTheConfigIsNamedAsOne) {
+  const std::string dir = (fs::path(THROWKIT_BINARY_DIR) / "fuzz_regressions").string();
+  fs::create_directories(dir);
+  const std::string msg = error_of([&] { load_config(dir); });
+  EXPECT_NE(msg.find("is a directory"), std::string::npos) << msg;
+}

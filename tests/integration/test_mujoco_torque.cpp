@@ -37,8 +37,10 @@ namespace fs = std::filesystem;
 
 namespace {
 const std::string kSrc = THROWKIT_SOURCE_DIR;
-// Torque limit tolerance: fraction of each joint's limit (see the header comment).
-constexpr double kLimitTolerance = 0.02;
+// Torque limit tolerance: fraction of each joint's limit (see the header comment). Measured (see
+// docs/reliability.md): the two models differ by at most 3e-4 of a limit along the plans, and the
+// planned torques peak at 0.97 of a limit in MuJoCo.
+constexpr double kLimitTolerance = 0.005;
 // Agreement of the two inverse dynamics along the plans, relative to each joint's limit: the
 // object's inertia and grasp offset are the only modelled difference.
 constexpr double kAgreementTolerance = 0.01;
