@@ -14,7 +14,7 @@
 # build's test cache first so that the hedgehog and BRTs are not rebuilt under the sanitizer: the
 # files are content-addressed and validated on load, so a copy is safe); FUZZ_SECONDS (the fuzz
 # budget per target under the sanitizer, default 3); TARGETS (build only these targets, e.g.
-# TARGETS=test_fuzz with -R '^(Fuzz|FuzzRegression|ServiceFuzz)\.'). Prints the wall time of the build and of the
+# TARGETS=test_fuzz with -R '^(Fuzz|FuzzRegression)\.'). Prints the wall time of the build and of the
 # tests. Exit status: ctest's (non-zero on any sanitizer report: halt_on_error / abort_on_error /
 # -fno-sanitize-recover).
 set -euo pipefail
@@ -34,11 +34,11 @@ targets=()
 regex=()
 if [[ -n "${SUBSET:-}" ]]; then
   if [[ "$san" == thread ]]; then
-    targets=(test_hedgehog_build test_service test_serve_cli test_fuzz)
+    targets=(test_hedgehog_build test_service test_serve_cli test_fuzz_service)
     regex=(-R '^(HedgehogBuild|Service|ServeCli|ServiceFuzz)\.')
   else
     targets=(throwkit throwkit-conformance test_fuzz test_input_files test_config test_robot_model
-             test_object_model test_cache test_brt_cache test_registry test_cli_args test_service
+             test_object_model test_cache test_brt_cache test_registry test_cli_args test_service test_fuzz_service
              test_serve_cli test_hedgehog_build test_mounting_surface)
     regex=(-R '^(Fuzz|ServiceFuzz|InputFile|Config|YamlReader|RobotModel|RobotModelErrors|ObjectModel|Cache|Hasher|BrtCache|BrtCacheKey|BrtPollen|FlightDrag|Registry|RegistryCli|CliArgs|Service|PlanCli|PlanTargetsCli|ServeCli|HedgehogBuild|MountingSurface|PlannerQuery)\.|^conformance\.')
   fi
