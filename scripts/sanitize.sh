@@ -40,7 +40,7 @@ if [[ -n "${SUBSET:-}" ]]; then
     targets=(throwkit throwkit-conformance test_fuzz test_input_files test_config test_robot_model
              test_object_model test_cache test_brt_cache test_registry test_cli_args test_service test_fuzz_service
              test_serve_cli test_hedgehog_build test_mounting_surface)
-    regex=(-R '^(Fuzz|ServiceFuzz|InputFile|Config|YamlReader|RobotModel|RobotModelErrors|ObjectModel|Cache|Hasher|BrtCache|BrtCacheKey|BrtPollen|FlightDrag|Registry|RegistryCli|CliArgs|Service|PlanCli|PlanTargetsCli|ServeCli|HedgehogBuild|MountingSurface|PlannerQuery)\.|^conformance\.')
+    regex=(-R '^(Fuzz|FuzzRegression|ServiceFuzz|InputFile|Config|YamlReader|RobotModel|RobotModelErrors|ObjectModel|Cache|Hasher|BrtCache|BrtCacheKey|BrtPollen|FlightDrag|Registry|RegistryCli|CliArgs|Service|PlanCli|PlanTargetsCli|ServeCli|HedgehogBuild|MountingSurface|PlannerQuery)\.|^conformance\.')
   fi
 fi
 
