@@ -194,7 +194,9 @@ int remove_stale_temporaries(const std::string& dir) {
 }
 
 void ByteReader::get_bytes(void* p, std::size_t n) {
-  if (pos_ + n > buf_.size()) throw Error("cache: truncated payload");
+  // n > size - pos, not pos + n > size: a count read from a corrupt payload may wrap around
+  if (n > buf_.size() - pos_) throw Error("cache: truncated payload");
+  if (n == 0) return;  // an empty array's data() may be null, which memcpy must not get (UBSan)
   std::memcpy(p, buf_.data() + pos_, n);
   pos_ += n;
 }

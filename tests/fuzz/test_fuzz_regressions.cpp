@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "throwkit/cache.hpp"
 #include "throwkit/config.hpp"
 #include "throwkit/error.hpp"
 #include "throwkit/robot_model.hpp"
@@ -180,4 +181,19 @@ TEST(FuzzRegression, DirectoryAsTheConfigIsNamedAsOne) {
   fs::create_directories(dir);
   const std::string msg = error_of([&] { load_config(dir); });
   EXPECT_NE(msg.find("is a directory"), std::string::npos) << msg;
+}
+
+// Found by Fuzz.CacheReader under UBSan (seed 11): an empty array in a payload made
+// ByteReader::get_bytes pass a null pointer to memcpy ("null pointer passed as argument 1").
+// A count that would wrap pos + n around is a truncated payload, not a read past the end.
+TEST(FuzzRegression, ByteReaderEmptyAndHugeReads) {
+  std::vector<char> buf(16, 'x');
+  ByteReader r(buf);
+  std::vector<double> empty;
+  EXPECT_NO_THROW(r.get_bytes(empty.data(), 0));
+  (void)r.get<double>();
+  char out[8];
+  EXPECT_THROW(r.get_bytes(out, static_cast<std::size_t>(-4)), Error);
+  EXPECT_NO_THROW(r.get_bytes(out, 8));
+  EXPECT_TRUE(r.at_end());
 }
