@@ -5,6 +5,7 @@ set(THROWKIT_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
 
 add_subdirectory(plugins)
 add_subdirectory(conformance)
+add_subdirectory(fuzz)
 # tests/reference (the reference implementations) is added by the top-level CMakeLists: the
 # benchmarks link it too.
 
@@ -26,11 +27,15 @@ foreach(src ${THROWKIT_UNIT_TESTS})
     THROWKIT_TEST_PLUGIN_DIR="${THROWKIT_TEST_PLUGIN_DIR}")
   add_dependencies(${name} throwkit ${THROWKIT_ALL_PLUGINS} throwkit_test_plugins)
   set(TEST_TARGET ${name})
+  set(TEST_LABELS "")  # a test_<name>.cmake may set ctest labels
   if(EXISTS ${dir}/${name}.cmake)
     include(${dir}/${name}.cmake)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
-    PROPERTIES ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
+  set(_tk_props ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
+  if(TEST_LABELS)
+    list(APPEND _tk_props LABELS ${TEST_LABELS})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES ${_tk_props})
 endforeach()
 
 # The out-of-tree plugin: install throwkit to a temporary prefix, build examples/flight_plugin on
@@ -119,3 +124,14 @@ add_executable(test_svg_plot ${CMAKE_CURRENT_SOURCE_DIR}/viewer/test_svg_plot.cp
 target_link_libraries(test_svg_plot PRIVATE throwkit_core GTest::gtest_main Threads::Threads)
 target_compile_options(test_svg_plot PRIVATE ${THROWKIT_WARNINGS})
 gtest_discover_tests(test_svg_plot PROPERTIES LABELS viewer)
+# The reliability table of docs/reliability.md (tools/reliability_table.py) in its quick mode:
+# bad configs, URDFs, objects, special files, CLI arguments, plugins and cache files against the
+# CLI; fails on any crash, hang or wrong success.
+if(THROWKIT_SYSTEM_PYTHON3)
+  add_test(NAME reliability_table
+    COMMAND ${THROWKIT_SYSTEM_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/reliability_table.py --quick
+            --cli $<TARGET_FILE:throwkit> --src ${PROJECT_SOURCE_DIR} --cache-seed ${THROWKIT_TEST_CACHE}
+            --work ${CMAKE_BINARY_DIR}/reliability_table)
+  set_tests_properties(reliability_table PROPERTIES TIMEOUT 600 LABELS reliability
+    ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
+endif()
