@@ -799,6 +799,7 @@ std::shared_ptr<Brt> Brt::deserialize(const std::vector<char>& payload) {
   const BrtIndexGrid& g = brt->params_.index;
   if (ni != static_cast<std::uint64_t>(g.nz()) * g.ngamma() * g.nspeed())
     throw Error("BRT payload: index size " + std::to_string(ni) + " does not match its grid");
+  if (ni > payload.size() / sizeof(Node)) throw Error("BRT payload: truncated index array");
   brt->index_.resize(ni);
   r.get_bytes(brt->index_.data(), ni * sizeof(Node));
   if (!r.at_end()) throw Error("BRT payload: trailing bytes");

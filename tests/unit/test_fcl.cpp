@@ -370,6 +370,9 @@ TEST(FclPlugin, UnknownAndBadParametersAreErrors) {
   EXPECT_THROW(cfg("{sample_fraction: 2}"), Error);
   EXPECT_THROW(cfg("{reference_q: [0, 0]}"), Error);
   EXPECT_THROW(cfg("{allowed_pairs: [[panda_link5, no_such_link]]}"), Error);
+  // a non-scalar link name is a throwkit::Error naming the key, not a yaml-cpp exception
+  EXPECT_THROW(cfg("{allowed_pairs: [[panda_link5, [panda_link7]]]}"), Error);
+  EXPECT_THROW(cfg("{allowed_pairs: [[{a: 1}, panda_link7]]}"), Error);
   EXPECT_NO_THROW(cfg("{clearance: 0.03, allowed_pairs: [[panda_link5, panda_link7]]}"));
 }
 

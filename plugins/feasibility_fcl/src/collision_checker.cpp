@@ -158,7 +158,7 @@ Params Params::load(const YamlReader& r) {
     const YAML::Node n = r.raw("allowed_pairs");
     if (!n.IsSequence()) r.fail("allowed_pairs", "must be a list of [link_a, link_b] pairs");
     for (const auto& e : n) {
-      if (!e.IsSequence() || e.size() != 2)
+      if (!e.IsSequence() || e.size() != 2 || !e[0].IsScalar() || !e[1].IsScalar())
         r.fail("allowed_pairs", "every entry must be a pair [link_a, link_b] of link names");
       p.allowed_pairs.emplace_back(e[0].as<std::string>(), e[1].as<std::string>());
     }
