@@ -616,6 +616,73 @@ void brake(const State& s, const Limits& lim, Profile& out) {
   velocity_phase(s.v, s.a, 0, 0, lim.a, lim.j, out);
 }
 
+bool within_limits(const State& s, const Limits& lim, double tol) {
+  const double vt = lim.v * (1 + tol);
+  if (!(std::abs(s.v) <= vt) || !(std::abs(s.a) <= lim.a * (1 + tol))) return false;
+  const double vb = s.v + s.a * std::abs(s.a) / (2 * lim.j);
+  return std::abs(vb) <= vt;
+}
+
+Recovery recover(const State& s0, const Limits& lim, Profile& out) {
+  out.clear(s0);
+  if (within_limits(s0, lim)) return Recovery::NotNeeded;
+  const double V = lim.v, A = lim.a, J = lim.j;
+  if (!(std::abs(s0.a) <= A * (1 + 1e-12))) return Recovery::Unsupported;
+  // which limit is (or will be) broken: the upper one if v > V or the braking velocity
+  // v + a|a|/(2J) > V; else the lower one (mirror image)
+  const bool upper = s0.v > V || s0.v + s0.a * std::abs(s0.a) / (2 * J) > V;
+  const State s = upper ? s0 : mirrored(s0);
+  const double a0 = std::clamp(s.a, -A, A), v0 = s.v;
+  // lowest entry acceleration: from (V, a) with a < 0 the +J braking ends at V - a^2/(2J) >= -V
+  const double alo = -std::min(A, 2 * std::sqrt(J * V));
+  Profile r;
+  r.clear(s);
+  // velocity-minimal motion: -J to a = -A, then hold; first time with v = V
+  const double tA = (a0 + A) / J;
+  const double vA = v0 + (a0 * a0 - A * A) / (2 * J);  // velocity when a reaches -A
+  double ar;
+  if (vA <= V) {  // v = V before a = -A: v0 + a0 t - J t^2/2 = V
+    const double disc = a0 * a0 + 2 * J * (v0 - V);
+    const double t1 = (a0 + std::sqrt(std::max(disc, 0.0))) / J;
+    r.push(-J, std::min(t1, tA));
+    ar = a0 - J * std::min(t1, tA);
+  } else {
+    r.push(-J, tA);
+    r.push(0, (vA - V) / A);
+    ar = -A;
+  }
+  if (ar < alo * (1 + 1e-12)) {
+    // corner entry (V, alo): -J to am, [hold -A for h], +J to alo with v = V at the end:
+    // v0 + (a0^2 + alo^2 - 2 am^2)/(2J) = V  (no hold)
+    r.clear(s);
+    const double am2 = 0.5 * (a0 * a0 + alo * alo + 2 * J * (v0 - V));
+    double am = -std::sqrt(std::max(am2, 0.0));
+    if (am > std::min(a0, alo) + 1e-12 * A) return Recovery::Unsupported;
+    double h = 0;
+    if (am < -A) {
+      am = -A;
+      h = (v0 - V + (a0 * a0 + alo * alo - 2 * A * A) / (2 * J)) / A;
+    }
+    r.push(-J, (a0 - am) / J);
+    r.push(0, h);
+    r.push(J, (alo - am) / J);
+  }
+  if (!upper) r.mirror();
+  out = r;
+  out.start = s0;
+  return within_limits(out.end(), lim, 1e-9) ? Recovery::Recovered : Recovery::Unsupported;
+}
+
+const char* to_string(Otg::Status s) {
+  switch (s) {
+    case Otg::Status::Ok: return "ok";
+    case Otg::Status::StartOutsideLimitsRecovered: return "start_outside_limits_recovered";
+    case Otg::Status::NoProfile: return "no_profile";
+    case Otg::Status::Unsynchronisable: return "unsynchronisable";
+  }
+  return "unknown";
+}
+
 bool min_time(const State& s, const State& g, const Limits& lim, MinTimeResult& out) {
   out.ok = false;
   out.n_extremal = 0;
@@ -667,50 +734,84 @@ const Otg::Output& Otg::calculate(int dofs, const State* start, const State* tar
   out_.failing_dof = -1;
   out_.status = Status::Ok;
   out_.searches = 0;
+  out_.recovered = 0;
+  // Starts outside the invariant set first get their (unique, time-optimal) recovery prefix
+  // rec_[i] of duration tr; the DoF's own problem then starts at its end state rs_[i] and its
+  // durations are shifted by tr.
   double T = 0;
   for (int i = 0; i < dofs; ++i) {
-    if (!min_time(start[i], target[i], limits[i], mt_[i])) {
+    const Recovery rc = recover(start[i], limits[i], rec_[i]);
+    if (rc == Recovery::Unsupported) {
+      out_.status = Status::NoProfile;
+      out_.failing_dof = i;
+      return out_;
+    }
+    out_.recovery[i] = rec_[i].duration();
+    out_.recovery_segments[i] = rec_[i].n;
+    rs_[i] = rc == Recovery::Recovered ? rec_[i].end() : start[i];
+    out_.recovered += rc == Recovery::Recovered;
+    if (!min_time(rs_[i], target[i], limits[i], mt_[i])) {
       out_.status = Status::NoProfile;
       out_.failing_dof = i;
       return out_;
     }
     out_.searches += mt_[i].searched;
-    out_.t_min[i] = mt_[i].t_min();
+    out_.t_min[i] = out_.recovery[i] + mt_[i].t_min();
     T = std::max(T, out_.t_min[i]);
   }
+  const Status ok = out_.recovered ? Status::StartOutsideLimitsRecovered : Status::Ok;
   // The smallest duration >= max t_min that no DoF blocks: when DoF k blocks T, T lies in one
   // of k's blocked intervals, whose upper end is k's next extremal duration.
   for (int iter = 0; iter < 4 * kMaxDofs * kMaxExtremal; ++iter) {
     int fail = -1;
-    for (int i = 0; i < dofs; ++i)
-      if (!fixed_time(start[i], target[i], limits[i], T, mt_[i], out_.profiles[i])) {
+    for (int i = 0; i < dofs; ++i) {
+      const double tr = out_.recovery[i];
+      // T - tr may differ from an extremal duration by rounding: snap to it
+      double Ti = T - tr;
+      for (int k = 0; k < mt_[i].n_extremal; ++k)
+        if (std::abs(mt_[i].durations[k] - Ti) <= 1e-12 * (1 + T)) Ti = mt_[i].durations[k];
+      Profile& P = out_.profiles[i];
+      if (!fixed_time(rs_[i], target[i], limits[i], Ti, mt_[i], P)) {
         fail = i;
         break;
       }
+      if (tr > 0) {  // prepend the recovery
+        if (P.n + rec_[i].n > kMaxSegments) {
+          fail = i;
+          break;
+        }
+        Profile full = rec_[i];
+        for (int k = 0; k < P.n; ++k) full.push(P.jerk[k], P.dt[k]);
+        P = full;
+      }
+    }
     if (fail < 0) {
       out_.duration = T;
+      out_.status = ok;
       return out_;
     }
     const MinTimeResult& m = mt_[fail];
+    const double tr = out_.recovery[fail];
+    const double Tf = T - tr;
     double tn = kInf;
     for (int k = 0; k < m.n_extremal; ++k)
-      if (m.durations[k] > T && m.durations[k] < tn) tn = m.durations[k];
+      if (m.durations[k] > Tf * (1 + 1e-12) && m.durations[k] < tn) tn = m.durations[k];
     // Guard against an extremal duration missed by the root isolation: the DoF must still be
     // blocked shortly below tn (1e-8 relative: an extremal duration found within the end-position
     // tolerance may sit slightly above the exact interval end); otherwise (or with no tn) bisect
     // for the end of the blocked interval.
     Profile tmp;
-    const double probe = std::max(T + 0.5 * (tn - T), tn - 1e-8 * (1 + tn));
-    if (!std::isfinite(tn) || fixed_time_core(start[fail], target[fail], limits[fail], probe, tmp)) {
+    const double probe = std::max(Tf + 0.5 * (tn - Tf), tn - 1e-8 * (1 + tn));
+    if (!std::isfinite(tn) || fixed_time_core(rs_[fail], target[fail], limits[fail], probe, tmp)) {
       ++out_.searches;
-      tn = first_feasible(start[fail], target[fail], limits[fail], T, tn, tmp);
+      tn = first_feasible(rs_[fail], target[fail], limits[fail], Tf, tn, tmp);
       if (!std::isfinite(tn)) {
         out_.status = Status::Unsynchronisable;
         out_.failing_dof = fail;
         return out_;
       }
     }
-    T = tn;
+    T = tn + tr;
   }
   out_.status = Status::Unsynchronisable;
   out_.failing_dof = 0;

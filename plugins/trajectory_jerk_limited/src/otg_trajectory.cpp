@@ -1,8 +1,10 @@
 #include "throwkit_otg/otg_trajectory.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "throwkit/error.hpp"
 #include "throwkit/verifier.hpp"
@@ -63,11 +65,20 @@ bool otg_inputs(const TrajectoryRequest& request, const KinematicLimits& limits,
 
 /// The result of a failed Otg::calculate: no synchronised profile within the kinematic limits.
 void otg_failure(const Otg::Output& o, const State* s, const State* g, TrajectoryResult& res) {
-  const int i = o.failing_dof;
+  int i = o.failing_dof;
+  if (o.status == Otg::Status::StartOutsideLimitsRecovered)
+    for (int k = o.dofs - 1; k >= 0; --k)
+      if (o.recovery[k] > 0) i = k;
   res.status = TrajectoryStatus::no_profile;
   res.failing_dof = i;
-  res.quantity = o.status == Otg::Status::NoProfile ? Quantity::velocity : Quantity::none;
-  if (o.status == Otg::Status::NoProfile)
+  res.quantity = o.status != Otg::Status::Unsynchronisable ? Quantity::velocity : Quantity::none;
+  if (o.status == Otg::Status::StartOutsideLimitsRecovered)
+    res.reason = "start state of joint " + std::to_string(i + 1) + " (v = " + num(s[i].v) + ", a = " +
+                 num(s[i].a) + ") is outside the reachable set of the scaled limits: the velocity "
+                 "limit is broken whatever the jerk does (start_outside_limits_recovered: the OTG's "
+                 "recovery takes " + num(o.recovery[i]) + " s; this generator only returns "
+                 "trajectories within every limit, use throwkit::otg::Otg for the recovery)";
+  else if (o.status == Otg::Status::NoProfile)
     res.reason = "no jerk-limited profile for DoF " + std::to_string(i) +
                  " (the start or target state cannot be kept within the velocity limit: v " +
                  num(s[i].v) + ", a " + num(s[i].a) + " -> v " + num(g[i].v) + ", a " + num(g[i].a) + ")";
@@ -113,6 +124,58 @@ Trajectory assemble(const Otg::Output& o, const State* g, const Limits* l, bool 
   return traj.build();
 }
 }  // namespace
+
+std::string verify_output(const Otg::Output& o, const State* start, const State* target,
+                          const Limits* limits) {
+  if (!o.ok()) return std::string("status ") + to_string(o.status);
+  const int n = o.dofs;
+  TrajectoryBuilder whole(n);
+  KinematicLimits kl;
+  kl.qd_max.resize(n);
+  kl.qdd_max.resize(n);
+  kl.qddd_max.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const Profile& P = o.profiles[i];
+    const Limits& l = limits[i];
+    const State e = P.end();
+    const double err = std::max({std::abs(e.p - target[i].p) / (1 + std::abs(target[i].p)),
+                                 std::abs(e.v - target[i].v) / (1 + std::abs(target[i].v)),
+                                 std::abs(e.a - target[i].a) / (1 + std::abs(target[i].a))});
+    if (!(err <= 1e-8)) return "DoF " + std::to_string(i) + ": end state off the target by " + num(err);
+    if (!(std::abs(P.duration() - o.duration) <= 1e-9 * (1 + o.duration)))
+      return "DoF " + std::to_string(i) + ": duration " + num(P.duration()) + " vs " + num(o.duration);
+    if (!(P.start.p == start[i].p && P.start.v == start[i].v && P.start.a == start[i].a))
+      return "DoF " + std::to_string(i) + ": profile does not begin at the start state";
+    append_profile(whole, i, P, 0);
+    const State& s = start[i];
+    const double peak = std::max({l.v, std::abs(s.v), std::abs(s.v + s.a * std::abs(s.a) / (2 * l.j))});
+    kl.qd_max[i] = o.recovery[i] > 0 ? peak * (1 + 1e-12) : l.v;
+    kl.qdd_max[i] = l.a;
+    kl.qddd_max[i] = l.j;
+    if (o.recovery[i] > 0) {  // the part after the recovery, within every limit
+      TrajectoryBuilder post(1);
+      State x = s;
+      double t = 0;
+      for (int k = 0; k < P.n; ++k) {
+        if (k >= o.recovery_segments[i]) {
+          post.append(0, JerkSegment{t, P.dt[k], x.p, x.v, x.a, P.jerk[k]});
+          t += P.dt[k];
+        }
+        x = step(x, P.jerk[k], P.dt[k]);
+      }
+      post.set_times(t, t);
+      KinematicLimits k1;
+      k1.qd_max = Eigen::VectorXd::Constant(1, l.v);
+      k1.qdd_max = Eigen::VectorXd::Constant(1, l.a);
+      k1.qddd_max = Eigen::VectorXd::Constant(1, l.j);
+      if (auto v = verify_kinematics(post.build(), k1))
+        return "DoF " + std::to_string(i) + " after its recovery (" + num(o.recovery[i]) + " s): " + v->message();
+    }
+  }
+  whole.set_times(o.duration, o.duration);
+  if (auto v = verify_kinematics(whole.build(), kl)) return "whole trajectory: " + v->message();
+  return "";
+}
 
 TrajectoryResult generate_jerk_limited(const TrajectoryRequest& request,
                                        const KinematicLimits& limits, const GenerateOptions& opt) {

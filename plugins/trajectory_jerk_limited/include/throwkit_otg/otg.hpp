@@ -31,6 +31,10 @@
 //     position is linear in the jerk, so the target is reachable in exactly T iff it lies between
 //     those extremes, and a convex combination of the two candidates bracketing it reaches it
 //     exactly, within every limit (the profile then has up to 13 segments).
+// Starts outside the limits' invariant set (the velocity is beyond V, or the acceleration will
+// carry it past V whatever the jerk does): recover() gives the time-optimal entry into the set,
+// and the DoF's profile is that recovery followed by its time-optimal (or synchronised) profile
+// from the entry state; status StartOutsideLimitsRecovered (see recover()).
 // Synchronisation (Otg::calculate): T = max of the DoFs' minimum times; while some DoF k cannot
 // realise T (T inside one of its blocked intervals), T moves to the upper end of that interval
 // (k's next extremal duration). A safety net bisects on the step-2 feasibility test if an
@@ -124,14 +128,44 @@ bool fixed_time(const State& s, const State& g, const Limits& lim, double T, con
 /// Time-optimal braking to rest (v = 0, a = 0) from s; position free.
 void brake(const State& s, const Limits& lim, Profile& out);
 
+/// Whether s lies in the limits' invariant ("reachable") set: |v| <= V, |a| <= A, and braking the
+/// acceleration to zero at maximum jerk keeps |v| <= V (v + a|a|/(2J) in [-V, V]); relative
+/// tolerance tol on each bound. Outside it the velocity limit is (or will be) broken whatever the
+/// jerk does.
+bool within_limits(const State& s, const Limits& lim, double tol = 1e-12);
+
+/// Outcome of recover().
+enum class Recovery {
+  NotNeeded,    ///< s already within_limits: `out` is empty
+  Recovered,    ///< `out` is the time-optimal entry into the invariant set
+  Unsupported,  ///< |a| > A (not accepted), or a start outside the cases below
+};
+
+/// Time-optimal recovery of a start outside the invariant set (|a| <= A; |v| may exceed V):
+/// the earliest entry into the set, written as up to 3 constant-jerk segments. For a start that
+/// will overshoot +V (mirror image for -V): jerk -J against the acceleration (holding a = -A if
+/// it is reached) until v comes back to V -- no trajectory has a smaller velocity at any time
+/// (a(t) >= max(a0 - J t, -A)), so no trajectory enters the set earlier, and the entry state
+/// (V, a_r) is unique. If that entry acceleration is too negative to brake before -V
+/// (a_r^2 > 4 J V; only when A^2 > 4 J V), the set is entered at its corner (V, -2 sqrt(J V)):
+/// -J, [hold -A], +J, the velocity-minimal profile with a(t) >= -2 sqrt(J V) at the end (the
+/// same argument with that end constraint). Limits hold from the end of `out` on.
+Recovery recover(const State& s, const Limits& lim, Profile& out);
+
 /// N-DoF synchronised generator; holds every buffer (about 85 kB; cheap to construct, also on
 /// the stack). One instance per thread: calculate() writes the instance's output.
 class Otg {
  public:
+  // (Status values and their reasons: see to_string(Otg::Status) below.)
   enum class Status {
     Ok,
-    NoProfile,         ///< DoF failing_dof has no profile (its start or target state cannot be
-                       ///< kept within the velocity limit)
+    StartOutsideLimitsRecovered,  ///< success: some start state was outside the limits'
+                                  ///< invariant set (within_limits false); those DoFs
+                                  ///< (Output::recovery[i] > 0) begin with their time-optimal
+                                  ///< recovery (recover()), the velocity limit holds from its end
+    NoProfile,         ///< DoF failing_dof has no profile: its target state is outside the
+                       ///< invariant set (cannot be reached within the limits), or its start
+                       ///< has |a| > A (recover() Unsupported)
     Unsynchronisable,  ///< no common duration found that DoF failing_dof can realise
   };
   struct Output {
@@ -142,6 +176,10 @@ class Otg {
     std::array<Profile, kMaxDofs> profiles;  ///< first `dofs` entries used
     std::array<double, kMaxDofs> t_min;      ///< each DoF's own minimum time
     int searches = 0;  ///< safety-net bisections used (missed extremal durations; expected 0)
+    std::array<double, kMaxDofs> recovery;  ///< duration of each DoF's recovery prefix (0: none)
+    std::array<int, kMaxDofs> recovery_segments;  ///< its segment count (first entries of profiles[i])
+    int recovered = 0;  ///< number of DoFs that needed a recovery
+    bool ok() const { return status == Status::Ok || status == Status::StartOutsideLimitsRecovered; }
   };
 
   /// start/target/limits arrays of `dofs` entries (dofs <= kMaxDofs).
@@ -152,6 +190,12 @@ class Otg {
  private:
   Output out_;
   std::array<MinTimeResult, kMaxDofs> mt_;
+  std::array<Profile, kMaxDofs> rec_;  ///< recovery prefixes
+  std::array<State, kMaxDofs> rs_;     ///< each DoF's state after its recovery (or its start)
 };
+
+/// Stable name of a status ("ok", "start_outside_limits_recovered", "no_profile",
+/// "unsynchronisable").
+const char* to_string(Otg::Status s);
 
 }  // namespace throwkit::otg

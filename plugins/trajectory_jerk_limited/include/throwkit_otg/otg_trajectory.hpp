@@ -5,6 +5,8 @@
 //
 // Thread-safety: every function here is safe to call concurrently (no shared state; the OTG's
 // buffers live on the caller's stack for the duration of one call).
+#include <string>
+
 #include "throwkit_otg/otg.hpp"
 #include "throwkit/trajectory.hpp"
 
@@ -27,6 +29,16 @@ struct GenerateOptions {
 /// throwkit::Error.
 TrajectoryResult generate_jerk_limited(const TrajectoryRequest& request,
                                        const KinematicLimits& limits, const GenerateOptions& opt = {});
+
+/// Checks an Otg::calculate output (ok() true) with the project's verifier (verify_kinematics):
+/// every DoF's profile lasts o.duration and ends at its target (1e-8 relative); the synchronised
+/// trajectory is continuous, within the acceleration and jerk limits, and within the velocity
+/// limit -- for a recovered DoF (o.recovery[i] > 0) from the end of its recovery on (that part is
+/// verified as a trajectory of its own), and during the recovery within the unavoidable peak
+/// max(V, |v0|, |v0 + a0|a0|/(2J)|). Returns "" if everything holds, else what failed.
+/// Allocates (for tests and benchmarks, not the control loop).
+std::string verify_output(const Otg::Output& o, const State* start, const State* target,
+                          const Limits* limits);
 
 /// Appends the segments of profile p to DoF i of `traj`, the first starting at time t0 (s).
 void append_profile(TrajectoryBuilder& traj, int i, const Profile& p, double t0);
