@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
+#include <string>
 #include <random>
 
 #include "throwkit_otg/otg.hpp"
@@ -422,4 +424,250 @@ TEST(OtgTrajectory, FailuresAreTyped) {
     EXPECT_EQ(r.quantity, Quantity::position);
     EXPECT_NE(r.reason.find("braking tail"), std::string::npos) << r.reason;
   }
+}
+
+// ---- starts outside the limits' invariant set: time-optimal recovery -------------------------
+
+namespace {
+
+/// A start within |v| <= V, |a| <= A whose acceleration carries the velocity past its limit
+/// whatever the jerk does (outside the invariant set); with beyond_v, |v| in (V, 1.5 V] instead.
+State overshooting_state(std::mt19937_64& rng, const Limits& l, double pos_range, bool beyond_v) {
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (;;) {
+    State x{pos_range * U(rng), l.v * U(rng), l.a * U(rng)};
+    if (beyond_v) x.v = (x.v >= 0 ? 1 : -1) * l.v * (1 + 0.5 * std::abs(U(rng)) + 1e-6);
+    if (!within_limits(x, l)) return x;
+  }
+}
+
+/// The documented unsupported starts (otg.hpp, recover()): beyond the velocity limit and with an
+/// acceleration so strongly against it that the set's corner cannot be reached on that side
+/// (a < alo and a^2 > alo^2 + 2 J (|v| - V), in the frame where the upper limit is at stake).
+bool documented_unsupported(const State& x, const Limits& l) {
+  if (std::abs(x.v) <= l.v) return false;
+  const double sgn = x.v > 0 ? 1 : -1, v = sgn * x.v, a = sgn * x.a;
+  const double alo = -std::min(l.a, 2 * std::sqrt(l.j * l.v));
+  return a < alo && a * a > alo * alo + 2 * l.j * (v - l.v);
+}
+
+/// Closed-form recovery time of a start that overshoots +V (mirror for -V) when a single -J
+/// segment ends the recovery (no -A hold, entry acceleration above -2 sqrt(J V)): v0 + a0 t -
+/// J t^2 / 2 = V.
+double single_segment_recovery(const State& x, const Limits& l, bool& applicable) {
+  const bool upper = x.v > l.v || x.v + x.a * std::abs(x.a) / (2 * l.j) > l.v;
+  const double v = upper ? x.v : -x.v, a = upper ? x.a : -x.a;
+  const double t = (a + std::sqrt(a * a + 2 * l.j * (v - l.v))) / l.j;
+  const double ar = a - l.j * t;
+  applicable = ar > -l.a && ar * ar < 4 * l.j * l.v;
+  return t;
+}
+
+/// Feasibility LP like lp_feasible, on a two-part grid: N1 intervals over [0, t1] and N2 over
+/// [t1, T]; the velocity limit only from t1 on (slack vslack at t1), acceleration and jerk
+/// everywhere.
+bool lp_feasible_from(const State& s, const State& g, const Limits& l, double t1, int N1, double T, int N2,
+                      double vslack) {
+  const int N = N1 + N2;
+  glp_prob* lp = glp_create_prob();
+  glp_set_obj_dir(lp, GLP_MIN);
+  glp_add_cols(lp, N);
+  for (int k = 1; k <= N; ++k) glp_set_col_bnds(lp, k, GLP_DB, -l.j, l.j);
+  std::vector<int> ia{0}, ja{0};
+  std::vector<double> ar{0};
+  int row = 0;
+  auto add_row = [&](const std::vector<double>& coef, double c0, int type, double lo, double hi) {
+    ++row;
+    glp_add_rows(lp, 1);
+    glp_set_row_bnds(lp, row, type, lo - c0, hi - c0);
+    for (int k = 0; k < N; ++k)
+      if (coef[k] != 0) {
+        ia.push_back(row);
+        ja.push_back(k + 1);
+        ar.push_back(coef[k]);
+      }
+  };
+  std::vector<double> ca(N, 0), cv(N, 0), cp(N, 0);
+  double a0 = s.a, v0 = s.v, p0 = s.p;
+  for (int m = 0; m < N; ++m) {
+    const double h = m < N1 ? t1 / N1 : (T - t1) / N2;
+    for (int k = 0; k < N; ++k) {
+      cp[k] += cv[k] * h + ca[k] * h * h / 2;
+      cv[k] += ca[k] * h;
+    }
+    p0 += v0 * h + a0 * h * h / 2;
+    v0 += a0 * h;
+    cp[m] += h * h * h / 6;
+    cv[m] += h * h / 2;
+    ca[m] += h;
+    if (m < N - 1) {
+      add_row(ca, a0, GLP_DB, -l.a, l.a);
+      if (m >= N1 - 1) {
+        const double sl = m == N1 - 1 ? vslack : 0;
+        add_row(cv, v0, GLP_DB, -l.v - sl, l.v + sl);
+      }
+    }
+  }
+  add_row(ca, a0, GLP_FX, g.a, g.a);
+  add_row(cv, v0, GLP_FX, g.v, g.v);
+  add_row(cp, p0, GLP_FX, g.p, g.p);
+  glp_load_matrix(lp, static_cast<int>(ia.size()) - 1, ia.data(), ja.data(), ar.data());
+  glp_smcp parm;
+  glp_init_smcp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  glp_simplex(lp, &parm);
+  const bool ok = glp_get_status(lp) == GLP_OPT || glp_get_status(lp) == GLP_FEAS;
+  glp_delete_prob(lp);
+  return ok;
+}
+
+std::string dump_inputs(int n, const State* s, const State* g, const Limits* l) {
+  std::string m;
+  char buf[300];
+  for (int i = 0; i < n; ++i) {
+    std::snprintf(buf, sizeof buf,
+                  "\n  dof %d: start (%.17g, %.17g, %.17g) target (%.17g, %.17g, %.17g) limits (%.17g, %.17g, %.17g)",
+                  i, s[i].p, s[i].v, s[i].a, g[i].p, g[i].v, g[i].a, l[i].v, l[i].a, l[i].j);
+    m += buf;
+  }
+  return m;
+}
+
+}  // namespace
+
+// (a) Seeded random starts outside the invariant set (1 DoF and 7 DoF, each DoF overshooting
+// with probability 1/2, a quarter of those already beyond the velocity limit): every result is
+// StartOutsideLimitsRecovered (or, for the documented unsupported class only, NoProfile) and
+// passes verify_output (the project's verifier: continuity, a and j everywhere, v from each
+// recovery's end on, the unavoidable peak during it, end state = target, common duration).
+TEST(OtgRecovery, RandomOvershootingStartsVerified) {
+  std::mt19937_64 rng(20261222);
+  std::uniform_real_distribution<double> U01(0, 1);
+  Otg otg;
+  long failures = 0, recovered = 0, corner = 0, unsupported = 0, beyond = 0;
+  const long count = 20000;
+  const char* env = std::getenv("THROWKIT_OTG_RECOVERY_COUNT");
+  const long count_env = env ? std::atol(env) : count;
+  for (long k = 0; k < count_env; ++k) {
+    const int n = k % 2 ? 7 : 1;
+    State s[7], g[7];
+    Limits l[7];
+    bool any = false;
+    for (int i = 0; i < n; ++i) {
+      l[i] = random_limits(rng);
+      const bool over = n == 1 || U01(rng) < 0.5 || (i == n - 1 && !any);
+      const bool bv = over && U01(rng) < 0.25;
+      s[i] = over ? overshooting_state(rng, l[i], 3.0, bv) : random_state(rng, l[i], false, 3.0);
+      g[i] = random_state(rng, l[i], true, 3.0);
+      any |= over;
+      beyond += bv;
+    }
+    const auto& o = otg.calculate(n, s, g, l);
+    if (o.status == Otg::Status::NoProfile && documented_unsupported(s[o.failing_dof], l[o.failing_dof])) {
+      ++unsupported;
+      continue;
+    }
+    if (o.status != Otg::Status::StartOutsideLimitsRecovered) {
+      if (++failures <= 5)
+        ADD_FAILURE() << "input " << k << ": status " << to_string(o.status) << " dof " << o.failing_dof
+                      << " (recovery " << o.recovery[o.failing_dof] << " s)" << dump_inputs(n, s, g, l);
+      continue;
+    }
+    for (int i = 0; i < n; ++i) {
+      EXPECT_EQ(o.recovery[i] > 0, !within_limits(s[i], l[i])) << "input " << k << " dof " << i;
+      corner += o.recovery_segments[i] == 3;
+    }
+    recovered += o.recovered;
+    const std::string why = verify_output(o, s, g, l);
+    if (!why.empty()) {
+      if (++failures <= 5) ADD_FAILURE() << "input " << k << ": " << why << dump_inputs(n, s, g, l);
+    }
+  }
+  std::printf("OtgRecovery: %ld inputs, %ld recovered DoFs (%ld beyond-V starts, %ld corner entries), "
+              "%ld documented-unsupported, %ld failures\n",
+              count_env, recovered, beyond, corner, unsupported, failures);
+  EXPECT_EQ(failures, 0);
+  EXPECT_GT(corner, 0);
+}
+
+// A start within |v| <= V, |a| <= A is never unsupported: the 0.67 % class of the issue.
+TEST(OtgRecovery, EveryStartWithinVelocityLimitRecovered) {
+  std::mt19937_64 rng(77);
+  int n_over = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Limits l = random_limits(rng);
+    const State s = overshooting_state(rng, l, 1.0, false);
+    Profile r;
+    const Recovery rc = recover(s, l, r);
+    ASSERT_EQ(rc, Recovery::Recovered) << dump_inputs(1, &s, &s, &l);
+    ++n_over;
+  }
+  EXPECT_EQ(n_over, 20000);
+}
+
+// (b) Time-optimality, 1 DoF. (i) the recovery time equals the closed form when one -J segment
+// ends it, and no profile "-J for tau, then +J" (the family that contains the optimum, see
+// recover()) enters the invariant set earlier: dense search over tau (400 values) with the entry
+// time found by fine time stepping. (ii) the whole duration: the discretised LP with the velocity
+// limit enforced only from the recovery's end on is infeasible 3 % below the duration and
+// feasible 3 % above (single-segment recoveries, which the LP grid represents exactly).
+TEST(OtgRecovery, OneDofTimeOptimal) {
+  std::mt19937_64 rng(4242);
+  int closed = 0, lp_checked = 0;
+  for (int k = 0; k < 60; ++k) {
+    const Limits l = random_limits(rng);
+    const State s = overshooting_state(rng, l, 1.0, k % 4 == 3);
+    const State g = random_state(rng, l, true, 1.0);
+    SCOPED_TRACE(testing::Message() << "case " << k << dump_inputs(1, &s, &g, &l));
+    Otg otg;
+    const auto& o = otg.calculate(1, &s, &g, &l);
+    if (o.status == Otg::Status::NoProfile && documented_unsupported(s, l)) continue;
+    ASSERT_EQ(o.status, Otg::Status::StartOutsideLimitsRecovered);
+    const double tr = o.recovery[0];
+    bool single = false;
+    const double tc = single_segment_recovery(s, l, single);
+    if (single) {
+      EXPECT_NEAR(tr, tc, 1e-12 * (1 + tc));
+      ++closed;
+    }
+    // dense search of the jerk switching time: -J (a clamped at -A) for tau, then +J (clamped
+    // at +A); earliest entry into the set by stepping dt
+    const bool upper = s.v > l.v || s.v + s.a * std::abs(s.a) / (2 * l.j) > l.v;
+    const double sg = upper ? 1 : -1;
+    const double horizon = 3 * tr, dt = tr / 2000;
+    double best = std::numeric_limits<double>::infinity();
+    // the recovery's own switching time (end of its -J [hold] part) is one of the candidates
+    double tau_r = 0;
+    for (int q = 0; q < o.recovery_segments[0]; ++q)
+      if (o.profiles[0].jerk[q] * sg <= 0) tau_r += o.profiles[0].dt[q];
+    for (int m = 0; m <= 401; ++m) {
+      const double tau = m == 401 ? tau_r : horizon * m / 400;
+      State x = s;
+      for (double t = 0; t < horizon && t < best; t += dt) {
+        if (within_limits(x, l, 1e-6)) {
+          best = std::min(best, t);
+          break;
+        }
+        double j = (t < tau ? -sg : sg) * l.j;
+        if ((j < 0 && x.a <= -l.a) || (j > 0 && x.a >= l.a)) j = 0;
+        x = step(x, j, dt);
+        x.a = std::clamp(x.a, -l.a, l.a);
+      }
+    }
+    EXPECT_GE(best, tr - 2 * dt) << "a switching time enters the set before the recovery ends";
+    EXPECT_LE(best, tr + 2 * dt + 1e-9) << "the dense search does not reach the recovery's entry";
+    if (single && lp_checked < 12) {
+      const double T = o.duration;
+      const int N1 = 40, N2 = 120;
+      if (T - tr > 1e-3 * T) {
+        ++lp_checked;
+        if (0.97 * T > 1.01 * tr)
+          EXPECT_FALSE(lp_feasible_from(s, g, l, tr, N1, 0.97 * T, N2, 1e-7 * l.v)) << "LP reaches the target 3 % faster";
+        EXPECT_TRUE(lp_feasible_from(s, g, l, tr, N1, 1.03 * T, N2, 1e-7 * l.v)) << "LP infeasible 3 % above";
+      }
+    }
+  }
+  std::printf("OtgRecovery optimality: %d closed-form recoveries, %d LP checks\n", closed, lp_checked);
+  EXPECT_GT(closed, 10);
+  EXPECT_GT(lp_checked, 5);
 }

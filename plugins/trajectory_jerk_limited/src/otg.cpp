@@ -473,6 +473,8 @@ void insert_extremal(MinTimeResult& out, const Profile& p) {
 /// Convex combination theta*U + (1-theta)*L of two profiles of the same duration and start.
 bool combine(const Profile& L, const Profile& U, double theta, Profile& out) {
   out.clear(L.start);
+  // remainders below eps are rounding of the two durations (relative: long profiles round more)
+  const double eps = 1e-14 * (1 + L.duration());
   int i = 0, k = 0;
   double ri = L.n ? L.dt[0] : 0, rk = U.n ? U.dt[0] : 0;
   while (i < L.n && k < U.n) {
@@ -483,21 +485,21 @@ bool combine(const Profile& L, const Profile& U, double theta, Profile& out) {
     }
     ri -= d;
     rk -= d;
-    if (ri <= 1e-15) {
+    if (ri <= eps) {
       if (++i < L.n) ri += L.dt[i];
     }
-    if (rk <= 1e-15) {
+    if (rk <= eps) {
       if (++k < U.n) rk += U.dt[k];
     }
   }
   // a remainder of one profile (rounding of the two total durations)
   for (; i < L.n; ++i, ri = i < L.n ? L.dt[i] : 0)
-    if (ri > 1e-15) {
+    if (ri > eps) {
       if (out.n >= kMaxSegments) return false;
       out.push(L.jerk[i], ri);
     }
   for (; k < U.n; ++k, rk = k < U.n ? U.dt[k] : 0)
-    if (rk > 1e-15) {
+    if (rk > eps) {
       if (out.n >= kMaxSegments) return false;
       out.push(U.jerk[k], rk);
     }
@@ -547,8 +549,18 @@ bool fixed_time_core(const State& s, const State& g, const Limits& lim, double T
     out = hi;
   } else if (theta == 0.0) {
     out = lo;
-  } else if (!combine(lo, hi, theta, out)) {
-    return false;
+  } else {
+    // The end position is affine in theta with slope phi - plo; rounding of the merged segment
+    // times (lever arm ~ T^2 on long profiles) leaves a bias that a few such steps remove.
+    double th = theta;
+    for (int it = 0; it < 4; ++it) {
+      if (!combine(lo, hi, th, out)) return false;
+      const double err = out.end().p - g.p;
+      if (std::abs(err) <= 1e-12 * (1 + std::abs(g.p))) break;
+      const double tn = std::clamp(th - err / (phi - plo), 0.0, 1.0);
+      if (tn == th) break;
+      th = tn;
+    }
   }
   const State e = out.end();
   return std::abs(e.p - g.p) <= 1e-9 * (1 + std::abs(g.p)) &&
