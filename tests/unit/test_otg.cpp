@@ -635,7 +635,9 @@ TEST(OtgRecovery, OneDofTimeOptimal) {
     const bool upper = s.v > l.v || s.v + s.a * std::abs(s.a) / (2 * l.j) > l.v;
     const double sg = upper ? 1 : -1;
     const double horizon = 3 * tr, dt = tr / 2000;
-    double best = std::numeric_limits<double>::infinity();
+    // strict: entry within 1e-9 (nothing may enter before the recovery ends); loose: within
+    // 1e-6 (the simulated corner entry is a tangential touch that rounding can miss)
+    double best = std::numeric_limits<double>::infinity(), best_loose = best;
     // the recovery's own switching time (end of its -J [hold] part) is one of the candidates
     double tau_r = 0;
     for (int q = 0; q < o.recovery_segments[0]; ++q)
@@ -644,18 +646,32 @@ TEST(OtgRecovery, OneDofTimeOptimal) {
       const double tau = m == 401 ? tau_r : horizon * m / 400;
       State x = s;
       for (double t = 0; t < horizon && t < best; t += dt) {
-        if (within_limits(x, l, 1e-6)) {
-          best = std::min(best, t);
+        if (t < best_loose && within_limits(x, l, 1e-6)) best_loose = t;
+        if (within_limits(x, l, 1e-9)) {
+          best = t;
           break;
         }
-        double j = (t < tau ? -sg : sg) * l.j;
-        if ((j < 0 && x.a <= -l.a) || (j > 0 && x.a >= l.a)) j = 0;
-        x = step(x, j, dt);
-        x.a = std::clamp(x.a, -l.a, l.a);
+        // exact: split the step at tau and where the acceleration reaches its limit
+        double rem = dt, tt = t;
+        while (rem > 0) {
+          const double jj = (tt < tau ? -sg : sg) * l.j;
+          double h = tt < tau ? std::min(rem, tau - tt) : rem;
+          if ((jj < 0 && x.a <= -l.a) || (jj > 0 && x.a >= l.a)) {
+            x = step(x, 0, h);
+          } else {
+            const double ta = ((jj < 0 ? -l.a : l.a) - x.a) / jj;
+            h = std::min(h, std::max(ta, 0.0));
+            if (h <= 0) h = std::min(rem, tt < tau ? tau - tt : rem);
+            x = step(x, jj, h);
+            if (std::abs(x.a) > l.a) x.a = std::clamp(x.a, -l.a, l.a);
+          }
+          rem -= h;
+          tt += h;
+        }
       }
     }
     EXPECT_GE(best, tr - 2 * dt) << "a switching time enters the set before the recovery ends";
-    EXPECT_LE(best, tr + 2 * dt + 1e-9) << "the dense search does not reach the recovery's entry";
+    EXPECT_LE(best_loose, tr + 2 * dt + 1e-9) << "the dense search does not reach the recovery's entry";
     if (single && lp_checked < 12) {
       const double T = o.duration;
       const int N1 = 40, N2 = 120;
