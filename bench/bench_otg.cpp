@@ -1,7 +1,13 @@
 // 7-DoF jerk-limited OTG calculation time over seeded random inputs (non-zero start and target
 // velocities/accelerations, limits scaled e^[-2,2]). Own main: prints median, p99 and worst, and
 // as a baseline in the same run the 7-DoF braking-only computation (closed form).
-//   build/bench/bench_otg [count]   (default 20000)
+//   build/bench/bench_otg [count [soak]]   (defaults 20000 and 100000; the figure is soak
+//                                            = 1000000)
+// Also: rest-to-rest 7-DoF inputs (same limits, start and target at rest) timed the same way,
+// and a soak over `soak` random 7-DoF inputs whose starts are drawn uniformly from |v| <= V,
+// |a| <= A (so some overshoot the velocity limit whatever the jerk does: recovered, status
+// start_outside_limits_recovered), every result checked by verify_output (the project's
+// verifier).
 // Targets: <= 20 us median, <= 200 us worst. Ruckig reports 19.8 us mean / 123 us worst
 // on an i7-8700K (Berscheid & Kroeger, RSS 2021).
 #include <algorithm>
@@ -13,11 +19,13 @@
 #include <vector>
 
 #include "throwkit_otg/otg.hpp"
+#include "throwkit_otg/otg_trajectory.hpp"
 
 using namespace throwkit::otg;
 
 int main(int argc, char** argv) {
   const int count = argc > 1 ? std::atoi(argv[1]) : 20000;
+  const long soak = argc > 2 ? std::atol(argv[2]) : 100000;
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> U(-1, 1);
   struct In { State s[7], g[7]; Limits l[7]; };
@@ -83,5 +91,81 @@ int main(int argc, char** argv) {
   int worst_k = static_cast<int>(std::max_element(best.begin(), best.end()) - best.begin());
   stats(best, "OTG, fastest of 3 passes");
   std::printf("slowest input (fastest of 3 passes): %d\n", worst_k);
-  return failures ? 1 : 0;
+
+  // rest-to-rest: the same limits and positions, zero velocities and accelerations
+  std::vector<double> rr(count);
+  for (int k = 0; k < count; ++k) {
+    In r = ins[k];
+    for (int i = 0; i < 7; ++i) r.s[i].v = r.s[i].a = r.g[i].v = r.g[i].a = 0;
+    double t_best = 1e300;
+    for (int pass = 0; pass < 3; ++pass) {
+      auto t0 = std::chrono::steady_clock::now();
+      const auto& o = otg.calculate(7, r.s, r.g, r.l);
+      auto t1 = std::chrono::steady_clock::now();
+      failures += pass == 0 && o.status != Otg::Status::Ok;
+      t_best = std::min(t_best, std::chrono::duration<double, std::micro>(t1 - t0).count());
+    }
+    rr[k] = t_best;
+  }
+  const double mrr = stats(rr, "rest-to-rest, fastest of 3");
+  const double mg = stats(best, "general, fastest of 3");
+  std::printf("medians: rest-to-rest %.2f us, general %.2f us (ratio general / rest-to-rest %.2f)\n", mrr,
+              mg, mg / mrr);
+
+  // soak: starts uniform in |v| <= V, |a| <= A (some outside the invariant set), every result
+  // verified
+  std::mt19937_64 rs(20261222);
+  long s_long = 0, s_fail = 0, s_rec_inputs = 0, s_rec_dofs = 0, s_unsup = 0, s_unsync = 0, s_verified = 0;
+  std::vector<double> rec_us;
+  const long step = std::max(1L, soak / 20);
+  for (long k = 0; k < soak; ++k) {
+    In in;
+    for (int i = 0; i < 7; ++i) {
+      in.l[i] = {std::exp(2 * U(rs)), std::exp(2 * U(rs)), std::exp(2 * U(rs))};
+      in.s[i] = {3 * U(rs), in.l[i].v * U(rs), in.l[i].a * U(rs)};
+      for (;;) {
+        State x{3 * U(rs), in.l[i].v * U(rs), in.l[i].a * U(rs)};
+        if (std::abs(x.v - x.a * std::abs(x.a) / (2 * in.l[i].j)) <= in.l[i].v) {
+          in.g[i] = x;
+          break;
+        }
+      }
+    }
+    auto t0 = std::chrono::steady_clock::now();
+    const auto& o = otg.calculate(7, in.s, in.g, in.l);
+    auto t1 = std::chrono::steady_clock::now();
+    if (o.status == Otg::Status::StartOutsideLimitsRecovered) {
+      ++s_rec_inputs;
+      s_rec_dofs += o.recovered;
+      rec_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    }
+    if (!o.ok()) {
+      (o.status == Otg::Status::NoProfile ? s_unsup : s_unsync)++;
+      double tmax = 0;  // the longest DoF minimum time, in time scales V/A + A/J of the failing DoF
+      for (int i = 0; i < 7; ++i) tmax = std::max(tmax, o.t_min[i]);
+      const Limits& lf = in.l[std::max(o.failing_dof, 0)];
+      const double ratio = tmax / (lf.v / lf.a + lf.a / lf.j);
+      s_long += ratio > 1000;
+      if (s_fail++ < 10)
+        std::printf("soak input %ld: status %s dof %d (longest minimum time %.4g s = %.3g time scales of that DoF)\n",
+                    k, to_string(o.status), o.failing_dof, tmax, ratio);
+      continue;
+    }
+    const std::string why = verify_output(o, in.s, in.g, in.l);
+    if (!why.empty()) {
+      if (s_fail++ < 5) std::printf("soak input %ld: %s\n", k, why.c_str());
+      continue;
+    }
+    ++s_verified;
+    if ((k + 1) % step == 0) std::fprintf(stderr, "\rsoak %ld / %ld", k + 1, soak);
+  }
+  std::fprintf(stderr, "\n");
+  std::printf("soak: %ld random 7-DoF inputs (starts uniform in |v| <= V, |a| <= A): %ld verified, "
+              "%ld failures (%ld no_profile, %ld unsynchronisable); %ld inputs (%.3f %%) with %ld DoFs "
+              "recovered (%.3f %% of DoF starts)\n",
+              soak, s_verified, s_fail, s_unsup, s_unsync, s_rec_inputs, 100.0 * s_rec_inputs / soak,
+              s_rec_dofs, 100.0 * s_rec_dofs / (7.0 * soak));
+  std::printf("soak failures with a synchronised duration beyond 1000 time scales of the failing DoF: %ld\n", s_long);
+  if (!rec_us.empty()) stats(rec_us, "recovered inputs (1 pass)");
+  return failures || s_fail ? 1 : 0;
 }

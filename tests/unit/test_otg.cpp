@@ -412,6 +412,7 @@ TEST(OtgTrajectory, FailuresAreTyped) {
     EXPECT_EQ(r.status, TrajectoryStatus::no_profile) << r.reason;
     EXPECT_EQ(r.failing_dof, 2);
     EXPECT_EQ(r.quantity, Quantity::velocity);
+    EXPECT_NE(r.reason.find("start_outside_limits_recovered"), std::string::npos) << r.reason;
   }
   {  // braking tail beyond the upper position limit of DoF 0
     TrajectoryRequest q = base;
