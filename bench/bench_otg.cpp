@@ -146,6 +146,13 @@ int main(int argc, char** argv) {
       const Limits& lf = in.l[std::max(o.failing_dof, 0)];
       const double ratio = tmax / (lf.v / lf.a + lf.a / lf.j);
       s_long += ratio > 1000;
+      if (ratio <= 1000 && s_fail - s_long < 10) {
+        const int f = std::max(o.failing_dof, 0);
+        std::printf("soak input %ld: status %s dof %d (recovery %.4g s): start (%.17g, %.17g, %.17g) target "
+                    "(%.17g, %.17g, %.17g) limits (%.17g, %.17g, %.17g)\n",
+                    k, to_string(o.status), f, o.recovery[f], in.s[f].p, in.s[f].v, in.s[f].a, in.g[f].p,
+                    in.g[f].v, in.g[f].a, in.l[f].v, in.l[f].a, in.l[f].j);
+      }
       if (s_fail++ < 10)
         std::printf("soak input %ld: status %s dof %d (longest minimum time %.4g s = %.3g time scales of that DoF)\n",
                     k, to_string(o.status), o.failing_dof, tmax, ratio);

@@ -704,3 +704,42 @@ TEST(OtgRecovery, OneDofTimeOptimal) {
   EXPECT_GT(closed, 10);
   EXPECT_GT(lp_checked, 5);
 }
+
+// Synchronisation with recovered DoFs: every DoF ends together, and for common durations between
+// the largest per-DoF minimum time (recovery included) and the chosen one, some DoF cannot
+// realise it from its recovery's entry state in the remaining time (discretised LP oracle).
+TEST(OtgRecovery, SyncDurationIsSmallestUnblocked) {
+  std::mt19937_64 rng(515);
+  Otg otg;
+  int with_gap = 0, cases = 0;
+  for (int k = 0; k < 3000 && with_gap < 6; ++k) {
+    const int n = 3;
+    State s[n], g[n];
+    Limits l[n];
+    for (int i = 0; i < n; ++i) {
+      l[i] = random_limits(rng);
+      s[i] = i == 0 ? overshooting_state(rng, l[i], 1.0, false) : random_state(rng, l[i], false, 1.0);
+      g[i] = random_state(rng, l[i], true, 1.0);
+    }
+    const auto& o = otg.calculate(n, s, g, l);
+    ASSERT_EQ(o.status, Otg::Status::StartOutsideLimitsRecovered) << dump_inputs(n, s, g, l);
+    ++cases;
+    EXPECT_EQ(verify_output(o, s, g, l), "") << dump_inputs(n, s, g, l);
+    double tmax = 0;
+    for (int i = 0; i < n; ++i) tmax = std::max(tmax, o.t_min[i]);
+    if (o.duration <= tmax * 1.08) continue;
+    ++with_gap;
+    for (int m = 1; m < 6; ++m) {
+      const double T = tmax * 1.03 + (o.duration * 0.97 - tmax * 1.03) * m / 6;
+      bool some_infeasible = false;
+      for (int i = 0; i < n && !some_infeasible; ++i) {
+        const State e = o.profiles[i].at(o.recovery[i]);
+        some_infeasible = !lp_feasible(e, g[i], l[i], T - o.recovery[i], 150);
+      }
+      EXPECT_TRUE(some_infeasible) << "case " << k << ": T = " << T << " in (" << tmax << ", " << o.duration
+                                   << ") is feasible for every DoF" << dump_inputs(n, s, g, l);
+    }
+  }
+  std::printf("OtgRecovery sync: %d cases, %d with a blocked minimum time checked\n", cases, with_gap);
+  EXPECT_GT(with_gap, 0);
+}

@@ -150,6 +150,10 @@ enum class Recovery {
 /// (a_r^2 > 4 J V; only when A^2 > 4 J V), the set is entered at its corner (V, -2 sqrt(J V)):
 /// -J, [hold -A], +J, the velocity-minimal profile with a(t) >= -2 sqrt(J V) at the end (the
 /// same argument with that end constraint). Limits hold from the end of `out` on.
+/// Unsupported: |a| > A, and starts beyond V whose acceleration is so strongly against it that
+/// +J at once still passes the corner (a < alo and a^2 > alo^2 + 2 J (v - V) with
+/// alo = -min(A, 2 sqrt(J V)), upper case): they break both velocity limits in turn. See
+/// docs/otg_recovery.md.
 Recovery recover(const State& s, const Limits& lim, Profile& out);
 
 /// N-DoF synchronised generator; holds every buffer (about 85 kB; cheap to construct, also on
