@@ -141,21 +141,27 @@ int main(int argc, char** argv) {
     }
     if (!o.ok()) {
       (o.status == Otg::Status::NoProfile ? s_unsup : s_unsync)++;
-      double tmax = 0;  // the longest DoF minimum time, in time scales V/A + A/J of the failing DoF
-      for (int i = 0; i < 7; ++i) tmax = std::max(tmax, o.t_min[i]);
-      const Limits& lf = in.l[std::max(o.failing_dof, 0)];
-      const double ratio = tmax / (lf.v / lf.a + lf.a / lf.j);
-      s_long += ratio > 1000;
-      if (ratio <= 1000 && s_fail - s_long < 10) {
-        const int f = std::max(o.failing_dof, 0);
+      // a lower bound of the motion's duration: the DoFs' minimum times where computed, and for
+      // the failing DoF its recovery plus the distance from its entry state at full speed
+      const int f = std::max(o.failing_dof, 0);
+      double tmax = 0;
+      for (int i = 0; i < f; ++i) tmax = std::max(tmax, o.t_min[i]);
+      if (o.status == Otg::Status::Unsynchronisable)
+        for (int i = 0; i < 7; ++i) tmax = std::max(tmax, o.t_min[i]);
+      Profile rp;
+      recover(in.s[f], in.l[f], rp);
+      const State e = rp.n ? rp.end() : in.s[f];
+      tmax = std::max(tmax, rp.duration() + std::abs(e.p - in.g[f].p) / in.l[f].v);
+      const bool long_motion = tmax > 1000;
+      s_long += long_motion;
+      if (!long_motion && s_fail - s_long < 10)
         std::printf("soak input %ld: status %s dof %d (recovery %.4g s): start (%.17g, %.17g, %.17g) target "
                     "(%.17g, %.17g, %.17g) limits (%.17g, %.17g, %.17g)\n",
                     k, to_string(o.status), f, o.recovery[f], in.s[f].p, in.s[f].v, in.s[f].a, in.g[f].p,
                     in.g[f].v, in.g[f].a, in.l[f].v, in.l[f].a, in.l[f].j);
-      }
       if (s_fail++ < 10)
-        std::printf("soak input %ld: status %s dof %d (longest minimum time %.4g s = %.3g time scales of that DoF)\n",
-                    k, to_string(o.status), o.failing_dof, tmax, ratio);
+        std::printf("soak input %ld: status %s dof %d (duration >= %.4g s)\n", k, to_string(o.status),
+                    o.failing_dof, tmax);
       continue;
     }
     const std::string why = verify_output(o, in.s, in.g, in.l);
@@ -172,7 +178,7 @@ int main(int argc, char** argv) {
               "recovered (%.3f %% of DoF starts)\n",
               soak, s_verified, s_fail, s_unsup, s_unsync, s_rec_inputs, 100.0 * s_rec_inputs / soak,
               s_rec_dofs, 100.0 * s_rec_dofs / (7.0 * soak));
-  std::printf("soak failures with a synchronised duration beyond 1000 time scales of the failing DoF: %ld\n", s_long);
+  std::printf("soak failures whose motion lasts more than 1000 s (known limit, docs/otg_recovery.md): %ld\n", s_long);
   if (!rec_us.empty()) stats(rec_us, "recovered inputs (1 pass)");
   return failures || s_fail ? 1 : 0;
 }

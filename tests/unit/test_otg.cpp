@@ -568,18 +568,22 @@ TEST(OtgRecovery, RandomOvershootingStartsVerified) {
       ++unsupported;
       continue;
     }
-    if (o.status == Otg::Status::Unsynchronisable) {
-      // Known limit (docs/otg_recovery.md): a recovery can push the common duration to 10^3 -
-      // 10^4 of another DoF's natural time scale (V/A + A/J); the fixed-duration profile of that
-      // DoF then misses the 1e-9 end-position tolerance in double precision. Counted, printed.
+    if (o.status == Otg::Status::Unsynchronisable || o.status == Otg::Status::NoProfile) {
+      // Known limit (docs/otg_recovery.md): a recovery can make the motion last more than 1000 s
+      // (10^3 - 10^4 of a DoF's natural time scale); that DoF's profile then misses the 1e-9
+      // end-position tolerance in double precision. Counted, printed, bounded. Lower bound of
+      // the duration: the minimum times computed, and for the failing DoF its recovery plus the
+      // distance from its entry state at full speed.
       const int f = o.failing_dof;
       double tmax = 0;
-      for (int i = 0; i < n; ++i) tmax = std::max(tmax, o.t_min[i]);
-      const double scale = l[f].v / l[f].a + l[f].a / l[f].j;
-      if (tmax > 1000 * scale) {
+      for (int i = 0; i < (o.status == Otg::Status::Unsynchronisable ? n : f); ++i) tmax = std::max(tmax, o.t_min[i]);
+      Profile rp;
+      recover(s[f], l[f], rp);
+      const State e = rp.n ? rp.end() : s[f];
+      tmax = std::max(tmax, rp.duration() + std::abs(e.p - g[f].p) / l[f].v);
+      if (tmax > 1000) {
         ++long_sync;
-        std::printf("OtgRecovery: input %ld unsynchronisable at %.4g s = %.3g time scales of DoF %d\n", k,
-                    tmax, tmax / scale, f);
+        std::printf("OtgRecovery: input %ld %s (dof %d), motion of at least %.4g s\n", k, to_string(o.status), f, tmax);
         continue;
       }
     }
@@ -600,7 +604,7 @@ TEST(OtgRecovery, RandomOvershootingStartsVerified) {
     }
   }
   std::printf("OtgRecovery: %ld inputs, %ld recovered DoFs (%ld beyond-V starts, %ld corner entries), "
-              "%ld documented-unsupported, %ld unsynchronisable beyond 1000 time scales, %ld failures\n",
+              "%ld documented-unsupported, %ld failed motions longer than 1000 s, %ld failures\n",
               count_env, recovered, beyond, corner, unsupported, long_sync, failures);
   EXPECT_EQ(failures, 0);
   EXPECT_LE(long_sync, count_env / 5000) << "the long-duration limit is hit more often than measured";
