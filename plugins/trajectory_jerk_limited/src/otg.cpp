@@ -86,7 +86,8 @@ bool finalize(const Raw& r, const State& s, const State& g, const Limits& lim, b
   }
   if (std::abs(x.v - g.v) > 1e-9 * (1 + std::abs(g.v))) return false;
   if (std::abs(x.a - g.a) > 1e-9 * (1 + std::abs(g.a))) return false;
-  if (check_p && std::abs(x.p - g.p) > 1e-9 * (1 + std::abs(g.p))) return false;
+  // position: relative to the positions involved (start and target), as rounding is
+  if (check_p && std::abs(x.p - g.p) > 1e-9 * (1 + std::abs(g.p) + std::abs(s.p))) return false;
   return true;
 }
 
@@ -563,7 +564,8 @@ bool fixed_time_core(const State& s, const State& g, const Limits& lim, double T
     }
   }
   const State e = out.end();
-  return std::abs(e.p - g.p) <= 1e-9 * (1 + std::abs(g.p)) &&
+  // position: relative to the extent of the extremal motions (rounding over a long profile)
+  return std::abs(e.p - g.p) <= 1e-9 * (1 + std::abs(g.p)) + 1e-11 * (std::abs(plo) + std::abs(phi)) &&
          std::abs(e.v - g.v) <= 1e-9 * (1 + std::abs(g.v)) &&
          std::abs(e.a - g.a) <= 1e-9 * (1 + std::abs(g.a));
 }

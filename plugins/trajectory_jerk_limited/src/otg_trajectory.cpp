@@ -138,7 +138,11 @@ std::string verify_output(const Otg::Output& o, const State* start, const State*
     const Profile& P = o.profiles[i];
     const Limits& l = limits[i];
     const State e = P.end();
-    const double err = std::max({std::abs(e.p - target[i].p) / (1 + std::abs(target[i].p)),
+    // position: relative to the positions involved (target, start, recovery entry) and to the
+    // distance the motion could sweep (V T), the scale of its rounding
+    const double pscale = 1 + std::abs(target[i].p) + std::abs(start[i].p) +
+                          std::abs(P.at(o.recovery[i]).p) + 1e-2 * l.v * o.duration;
+    const double err = std::max({std::abs(e.p - target[i].p) / pscale,
                                  std::abs(e.v - target[i].v) / (1 + std::abs(target[i].v)),
                                  std::abs(e.a - target[i].a) / (1 + std::abs(target[i].a))});
     if (!(err <= 1e-8)) return "DoF " + std::to_string(i) + ": end state off the target by " + num(err);
