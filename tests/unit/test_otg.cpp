@@ -2,7 +2,9 @@
 //
 // Random soak: the default run checks 2e4 seeded 7-DoF inputs; the full 1e6 run is
 //   THROWKIT_OTG_COUNT=1000000 build/tests/test_otg --gtest_filter='OtgRandom.*'
-// (or configure with -DTHROWKIT_SOAK_TESTS=ON and run `ctest -L soak`).
+// (or configure with -DTHROWKIT_SOAK_TESTS=ON and run `ctest -L soak`). Starts outside the
+// limits (recovery): 2e4 by default, the 1e6 run is
+//   THROWKIT_OTG_RECOVERY_COUNT=1000000 build/tests/test_otg --gtest_filter='OtgRecovery.Random*'
 #include <glpk.h>
 #include <gtest/gtest.h>
 
@@ -569,11 +571,12 @@ TEST(OtgRecovery, RandomOvershootingStartsVerified) {
       continue;
     }
     if (o.status == Otg::Status::Unsynchronisable || o.status == Otg::Status::NoProfile) {
-      // Known limit (docs/otg_recovery.md): a recovery can make the motion last more than 1000 s
-      // (10^3 - 10^4 of a DoF's natural time scale); that DoF's profile then misses the 1e-9
-      // end-position tolerance in double precision. Counted, printed, bounded. Lower bound of
-      // the duration: the minimum times computed, and for the failing DoF its recovery plus the
-      // distance from its entry state at full speed.
+      // Long motions (docs/otg_recovery.md): a recovery can make the motion last more than
+      // 1000 s (10^3 - 10^4 of a DoF's natural time scale), where double precision limits the
+      // end-position accuracy; such failures (none since the tolerances scale with the motion)
+      // are counted, printed and bounded. Lower bound of the duration: the minimum times
+      // computed, and for the failing DoF its recovery plus the distance from its entry state
+      // at full speed.
       const int f = o.failing_dof;
       double tmax = 0;
       for (int i = 0; i < (o.status == Otg::Status::Unsynchronisable ? n : f); ++i) tmax = std::max(tmax, o.t_min[i]);

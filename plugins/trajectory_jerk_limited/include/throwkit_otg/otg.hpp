@@ -20,7 +20,8 @@
 //     recursive derivative method (roots of p' split the domain into monotone pieces; safeguarded
 //     Newton on each), then polished by Newton steps on the true residual: no sampling grid, no
 //     missed sign changes between grid points. Every root that gives a valid profile (non-negative
-//     durations, |v| <= V, |a| <= A, end state within 1e-9) is kept: the smallest duration is the
+//     durations, |v| <= V, |a| <= A, end state within 1e-9, the position relative to
+//     1 + |start| + |target|) is kept: the smallest duration is the
 //     minimum time, the others delimit the blocked intervals.
 // Fixed duration (otg::fixed_time, "step 2"):
 //   * the same families solved for the duration instead of the position are closed form (none:
