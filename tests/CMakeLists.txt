@@ -66,6 +66,16 @@ else()
   message(WARNING "/usr/bin/python3 not found: the json_schema test is not added (scripts/install-deps.sh)")
 endif()
 
+# `bench table1 --seeds`: the summary over seeds recomputed from the per-seed files (mean and the
+# Student-t interval with scipy's quantile), on a few throws (tests/integration/check_table1_seeds.py).
+if(THROWKIT_SYSTEM_PYTHON3)
+  add_test(NAME table1_seeds
+    COMMAND ${THROWKIT_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/integration/check_table1_seeds.py
+            $<TARGET_FILE:throwkit> ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/table1_seeds_test)
+  set_tests_properties(table1_seeds PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
+    ENVIRONMENT "THROWKIT_CACHE_DIR=${THROWKIT_TEST_CACHE}")
+endif()
+
 # The installed throwkit away from the build tree (tests/package/run_package_test.sh): the .deb
 # made by cpack and unpacked with dpkg-deb -x, and an install prefix moved after installing; from
 # each, the plugins, plans on the shipped configs, the examples/ programs and a program including

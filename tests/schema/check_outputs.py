@@ -272,6 +272,7 @@ def main():
     jobs.append(("plan_far", plan_case, ("plan_far", "panda_ball.yaml", ["--target", "4,0,-0.2"], (2,), False)))
     wtraj = os.path.join(WORK, "table1")
     wpert = os.path.join(WORK, "perturbations")
+    wseeds = os.path.join(WORK, "table1_seeds")
     delay_csv = os.path.join(WORK, "fit_delay_timestamps.csv")
     with open(delay_csv, "w") as f:  # gripper timestamps of five throws (the fit-delay input form without a simulator)
         f.write("throw,t_command,t_open\nA,1.0,1.05\nB,2.0,2.10\nC,3.0,3.08\nD,4.0,4.12\nE,5.0,5.07\n")
@@ -303,6 +304,8 @@ def main():
             ("simulate", "simulate", ["simulate", "--config", cfg("panda_ball.yaml"), "--trials", "2", "--details", "--json"]),
             ("simulate_far", "simulate", ["simulate", "--config", cfg("panda_ball.yaml"), "--target", "4,0,-0.2", "--json"], (2,)),
             ("table1", "table1", ["bench", "table1", "--configs", cfg("panda_ball.yaml"), "--throws", "2", "--out", wtraj, "--json"]),
+            ("table1_seeds", "table1_seeds", ["bench", "table1", "--configs", cfg("panda_ball.yaml"), "--seeds", "2",
+                                              "--throws", "1", "--out", wseeds, "--json"]),
             ("perturbations", "perturbations", ["bench", "perturbations", "--configs", cfg("panda_ball.yaml"),
                                                 "--targets", "1", "--out", wpert, "--json"]),
         ]
@@ -318,7 +321,9 @@ def main():
             results[name] = j
             print("%-34s %5.1f s %s" % (name, dt, "ok" if j is not None else "no output"))
     if have_sim:  # the files the bench commands write
-        for name, f in (("table1", os.path.join(wtraj, "table1.json")), ("perturbations", os.path.join(wpert, "perturbations.json"))):
+        for name, f in (("table1", os.path.join(wtraj, "table1.json")),
+                        ("table1_seeds", os.path.join(wseeds, "table1_seeds.json")),
+                        ("table1", os.path.join(wseeds, "seed2", "table1.json")), ("perturbations", os.path.join(wpert, "perturbations.json"))):
             with open(f) as fh:
                 validate(name, json.load(fh), f)
     ok = results.get("plan_panda_ball")
