@@ -12,6 +12,7 @@
 
 #include "throwkit/cache.hpp"
 #include "throwkit/error.hpp"
+#include "throwkit/progress.hpp"
 #include "throwkit/robot_model.hpp"
 #include "throwkit_hedgehog/hedgehog.hpp"
 #include "throwkit_hedgehog/zonotope.hpp"
@@ -121,6 +122,32 @@ TEST(HedgehogBuild, DeterministicAcrossThreadCounts) {
     for (size_t k = 0; k < ca.size(); ++k) {
       EXPECT_EQ(ca[k].speed, cb[k].speed);
       EXPECT_EQ((a->q(ca[k]) - b->q(cb[k])).norm(), 0.0);
+    }
+  }
+}
+
+// The test above draws fewer samples than one work chunk (4096), so its second thread finds no
+// chunk left and the threads never overlap. Here 10 chunks and a ragged last one are shared by 4
+// threads reporting to one progress bar (the CLI's case): the same cells, configurations and
+// counts as one thread. Under TSan (scripts/sanitize.sh thread) this is the build's race check.
+TEST(HedgehogBuild, FourThreadsSharingChunksAgreeWithOne) {
+  HedgehogParams P = small_params(true);
+  P.samples = 10 * 4096 + 123;
+  P.threads = 1;
+  auto a = Hedgehog::build(panda(), P);
+  P.threads = 4;
+  Progress bar("hedgehog test (4 threads)", static_cast<std::size_t>(P.samples), true);
+  auto b = Hedgehog::build(panda(), P, &bar);
+  EXPECT_EQ(a->stats().in_range, b->stats().in_range);
+  EXPECT_EQ(a->stats().singular, b->stats().singular);
+  EXPECT_GT(a->stats().in_range, 4096) << "the samples should span several chunks";
+  ASSERT_EQ(a->filled(), b->filled());
+  for (int c = 0; c < P.cells(); ++c) {
+    auto ca = a->cell(c), cb = b->cell(c);
+    ASSERT_EQ(ca.size(), cb.size()) << "cell " << c;
+    for (size_t k = 0; k < ca.size(); ++k) {
+      EXPECT_EQ(ca[k].speed, cb[k].speed) << "cell " << c << " entry " << k;
+      EXPECT_EQ((a->q(ca[k]) - b->q(cb[k])).norm(), 0.0) << "cell " << c << " entry " << k;
     }
   }
 }
