@@ -7,7 +7,9 @@
 #   SUBSET=1 scripts/sanitize.sh              the short subset: only the targets and tests below
 #   SUBSET=1 scripts/sanitize.sh thread       (ASan+UBSan: readers, fuzz, CLI, cache, server,
 #                                             conformance; TSan: the threaded hedgehog build, the
-#                                             service and the server)
+#                                             service, the server and the planner, then
+#                                             `throwkit build hedgehog` with 4 threads and a fresh
+#                                             cache folder)
 #
 # Environment: JOBS (build and ctest jobs, default 2); NICE (nice level of the build and the tests,
 # default 0); SEED_CACHE (a test cache folder, e.g. build/test_cache, copied into the sanitizer
@@ -34,8 +36,8 @@ targets=()
 regex=()
 if [[ -n "${SUBSET:-}" ]]; then
   if [[ "$san" == thread ]]; then
-    targets=(test_hedgehog_build test_service test_serve_cli test_fuzz_service)
-    regex=(-R '^(HedgehogBuild|Service|ServeCli|ServiceFuzz)\.')
+    targets=(test_hedgehog_build test_service test_serve_cli test_planner test_fuzz_service)
+    regex=(-R '^(HedgehogBuild|Service|ServeCli|PlanCli|PlanTargetsCli|Planner|PlannerStatus|ServiceFuzz)\.')
   else
     targets=(throwkit throwkit-conformance test_fuzz test_input_files test_config test_robot_model
              test_object_model test_cache test_brt_cache test_registry test_cli_args test_service test_fuzz_service
@@ -64,13 +66,25 @@ fi
 # MuJoCo and urdfdom keep static allocations. ODR checks are off: plugins share the core's types.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=0:detect_odr_violation=0:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
-export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}"
+# scripts/tsan.supp: races TSan reports inside uninstrumented libraries (each entry says why)
+export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp}"
 export THROWKIT_FUZZ_SECONDS="${FUZZ_SECONDS:-3}"
 # the sanitizers reserve terabytes of virtual memory and slow every input down
 export THROWKIT_FUZZ_INPUT_SECONDS="${THROWKIT_FUZZ_INPUT_SECONDS:-30}"
 export THROWKIT_FUZZ_RSS_MB="${THROWKIT_FUZZ_RSS_MB:-4096}"
 status=0
 "${nice_cmd[@]}" ctest --test-dir "$dir" -j"$jobs" --output-on-failure --timeout 3000 "${regex[@]}" "$@" || status=$?
+# TSan subset: the CLI's hedgehog build with 4 sampling threads and a progress bar, into an empty
+# cache folder (the tests above build small hedgehogs; this is the shipped path end to end).
+if [[ "$san" == thread && -n "${SUBSET:-}" && $status -eq 0 && -x "$dir/bin/throwkit" ]]; then
+  hh_dir="$dir/tsan_hedgehog"
+  rm -rf "$hh_dir" && mkdir -p "$hh_dir/cache"
+  sed -e "s#\.\./#$PWD/#g" -e 's#- {alias: feasibility/hedgehog}#- {alias: feasibility/hedgehog, params: {threads: 4}}#' \
+    configs/panda_ball.yaml > "$hh_dir/panda_ball_4threads.yaml"
+  grep -q 'threads: 4' "$hh_dir/panda_ball_4threads.yaml" || { echo "sanitize.sh: could not set threads: 4"; exit 1; }
+  THROWKIT_CACHE_DIR="$hh_dir/cache" "${nice_cmd[@]}" "$dir/bin/throwkit" build hedgehog \
+    --config "$hh_dir/panda_ball_4threads.yaml" --samples "${HH_SAMPLES:-200000}" || status=$?
+fi
 t2=$(date +%s)
 echo "sanitize.sh ($san${SUBSET:+, subset}): build $((t1 - t0)) s, tests $((t2 - t1)) s, ctest exit $status"
 exit "$status"
