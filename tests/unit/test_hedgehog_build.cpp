@@ -127,7 +127,7 @@ TEST(HedgehogBuild, DeterministicAcrossThreadCounts) {
 }
 
 // The test above draws fewer samples than one work chunk (4096), so its second thread finds no
-// chunk left and the threads never overlap. Here 10 chunks and a ragged last one are shared by 4
+// chunk left and one thread does all the sampling. Here 10 chunks and a ragged last one are shared by 4
 // threads reporting to one progress bar (the CLI's case): the same cells, configurations and
 // counts as one thread. Under TSan (scripts/sanitize.sh thread) this is the build's race check.
 TEST(HedgehogBuild, FourThreadsSharingChunksAgreeWithOne) {
